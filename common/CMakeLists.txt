@@ -1,0 +1,20 @@
+# One library per area. Each area keeps its public headers under
+# common/<area>/include/gyrocosim/<area>/ and its sources under common/<area>/src/.
+function(gyrocosim_library area)
+  file(GLOB sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${area}/src/*.cpp)
+  add_library(gyrocosim_${area} STATIC ${sources})
+  add_library(gyrocosim::${area} ALIAS gyrocosim_${area})
+  target_include_directories(gyrocosim_${area} PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/${area}/include)
+  target_compile_options(gyrocosim_${area} PRIVATE ${GYROCOSIM_WARNINGS})
+  target_link_libraries(gyrocosim_${area} PUBLIC ${ARGN})
+endfunction()
+
+gyrocosim_library(model Eigen3::Eigen SUNDIALS::cvode_shared SUNDIALS::nvecserial_shared
+                  SUNDIALS::sunmatrixdense_shared SUNDIALS::sunlinsoldense_shared)
+gyrocosim_library(config gyrocosim::model yaml-cpp)
+gyrocosim_library(laws gyrocosim::model gyrocosim::config ${CMAKE_DL_LIBS})
+gyrocosim_library(trajectory gyrocosim::model gyrocosim::config)
+gyrocosim_library(stability gyrocosim::model gyrocosim::config Eigen3::Eigen)
+gyrocosim_library(output gyrocosim::model gyrocosim::config)
+target_compile_definitions(gyrocosim_output PRIVATE GYROCOSIM_VERSION="${GYROCOSIM_VERSION}")
+gyrocosim_library(sim gyrocosim::model gyrocosim::config gyrocosim::laws gyrocosim::trajectory gyrocosim::output)

@@ -1,0 +1,74 @@
+#pragma once
+// The run directory contract: truth.csv, measurements.csv, torques.csv, vehicle.csv,
+// summary.json and plots. Other tools and the tests read it.
+#include <cstdint>
+#include <map>
+#include <memory>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "gyrocosim/config/scenario.hpp"
+#include "gyrocosim/model/types.hpp"
+#include "gyrocosim/output/csv_writer.hpp"
+
+namespace gyrocosim::output {
+
+// The four tables of a run, one writer each.
+class RunTables {
+ public:
+  explicit RunTables(const std::string& dir);
+  void truth(std::int64_t step, double t, const model::GyroAngles& x);
+  void measurement(std::int64_t step, double t, const model::Measurement& m);
+  void torques(std::int64_t step, double t, const model::Torques& m);
+  void vehicle(std::int64_t step, double t, const model::VehicleState& v);
+  void flush();
+  void close();
+
+ private:
+  CsvWriter truth_, measurements_, torques_, vehicle_;
+};
+
+// Figures of merit for alpha (null where they do not apply, e.g. alpha_0 = 0).
+struct AlphaStats {
+  double max_abs_alpha_deg = 0.0;
+  double final_alpha_deg = 0.0;
+  std::optional<double> t_1e_s;          // first t with |alpha| <= |alpha_0| / e
+  std::optional<double> t_1pct_settle_s; // t after which |alpha| stays below 1% of |alpha_0|
+};
+
+// Accumulates alpha step by step (steps in order) so no series is kept in memory.
+class AlphaTracker {
+ public:
+  void add(double t, double alpha);
+  AlphaStats stats() const;
+
+ private:
+  bool first_ = true;
+  double alpha0_ = 0.0, max_abs_ = 0.0, last_ = 0.0;
+  std::optional<double> t_1e_;
+  std::optional<double> settle_t_;  // first t after the latest |alpha| >= 1% |alpha_0|
+  bool above_1pct_ = false;         // the latest sample was at or above 1% |alpha_0|
+};
+
+struct RunSummary {
+  std::string status = "completed";  // completed | interrupted | failed
+  std::string error;                 // empty unless failed
+  std::string mode;                  // "local" (gyro-sim) or "distributed"
+  std::int64_t steps = 0;            // communication steps (rows = steps + 1)
+  double simulated_s = 0.0;
+  double wall_s = 0.0;
+  std::map<std::string, std::int64_t> samples_per_topic;
+  AlphaStats alpha;
+  std::int64_t last_step = -1;       // last step with every table row on disk
+};
+
+void write_summary(const std::string& dir, const config::Scenario& scenario, const RunSummary& summary);
+
+// PNG plots of alpha..delta and the torques against time, with gnuplot. Returns false
+// (and says why on stderr) when gnuplot is missing or fails: plots never fail a run.
+bool make_plots(const std::string& dir);
+
+std::string program_version();
+
+}  // namespace gyrocosim::output

@@ -1,0 +1,68 @@
+#include "gyrocosim/sim/local_run.hpp"
+
+#include <chrono>
+#include <filesystem>
+#include <stdexcept>
+
+#include "gyrocosim/laws/correction_law.hpp"
+#include "gyrocosim/model/gyrosphere.hpp"
+#include "gyrocosim/model/plant.hpp"
+#include "gyrocosim/model/time.hpp"
+#include "gyrocosim/trajectory/trajectory.hpp"
+
+namespace gyrocosim::sim {
+
+output::RunSummary run_local(const config::Scenario& scenario, const std::string& out_dir) {
+  const auto wall_start = std::chrono::steady_clock::now();
+  std::filesystem::create_directories(out_dir);
+  const trajectory::Trajectory vehicle(scenario);
+  auto law = laws::make_law(scenario);
+  const auto& g = scenario.gyrosphere;
+  auto plant = model::make_plant(g.model, g.params, scenario.earth, g.initial, g.solver);
+
+  output::RunTables tables(out_dir);
+  output::AlphaTracker alpha;
+  output::RunSummary summary;
+  summary.mode = "local";
+  summary.steps = scenario.cosim.steps;
+  const std::int64_t n = scenario.cosim.steps;
+  const std::int64_t dt_ns = scenario.cosim.dt_ns;
+  std::int64_t written = 0;
+
+  try {
+    for (std::int64_t k = 0; k <= n; ++k) {
+      const double t = model::step_time_s(k, dt_ns);
+      const model::VehicleState veh = vehicle.at(k);
+      const model::Instruments ins = trajectory::instruments(veh, scenario.vehicle.instruments);
+      const model::GyroAngles x = plant->state();
+      const model::Measurement meas = model::measure(x, veh.course);
+      const model::Torques tq = law->torques(meas, ins, t);
+      laws::check_finite(tq, law->name(), t);
+
+      tables.truth(k, t, x);
+      tables.measurement(k, t, meas);
+      tables.torques(k, t, tq);
+      tables.vehicle(k, t, veh);
+      alpha.add(t, x.alpha);
+      written = k + 1;
+      summary.last_step = k;
+      // Zero-order hold: the torques computed at t_k act over [t_k, t_k + dt).
+      if (k < n) plant->advance(veh, tq, scenario.cosim.dt);
+    }
+  } catch (const std::exception& e) {
+    summary.status = "failed";
+    summary.error = e.what();
+  }
+  tables.close();
+  for (const char* topic : {"truth", "measurements", "torques", "vehicle"}) summary.samples_per_topic[topic] = written;
+  summary.simulated_s = model::step_time_s(summary.last_step < 0 ? 0 : summary.last_step, dt_ns);
+  summary.alpha = alpha.stats();
+  summary.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count();
+  output::write_summary(out_dir, scenario, summary);
+  if (summary.status == "failed") {
+    throw std::runtime_error("run failed at step " + std::to_string(summary.last_step + 1) + ": " + summary.error);
+  }
+  return summary;
+}
+
+}  // namespace gyrocosim::sim

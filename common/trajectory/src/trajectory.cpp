@@ -1,0 +1,75 @@
+#include "gyrocosim/trajectory/trajectory.hpp"
+
+#include <cmath>
+
+#include "gyrocosim/config/error.hpp"
+#include "gyrocosim/model/time.hpp"
+
+namespace gyrocosim::trajectory {
+
+namespace {
+
+constexpr double kTwoPi = 6.28318530717958647692;
+
+// Flies a leg at constant v_N, v_E for `elapsed` seconds from `start`, in closed form:
+// phi is linear in t, and d lon / d phi = (v_E / v_N) sec(phi) integrates to
+// atanh(sin phi). That difference cancels badly for a tiny change of latitude: there the
+// midpoint rule, whose error O(dlat^3) is below rounding for |dlat| < 1e-6 rad, is used.
+model::VehicleState fly(const model::VehicleState& start, const model::EarthParams& earth, double elapsed) {
+  model::VehicleState s = start;
+  const double dlat = start.vn * elapsed / earth.radius;
+  s.lat = start.lat + dlat;
+  if (std::fabs(dlat) < 1e-6) {
+    s.lon = start.lon + start.ve * elapsed / (earth.radius * std::cos(start.lat + 0.5 * dlat));
+  } else {
+    s.lon = start.lon + (start.ve / start.vn) * (std::atanh(std::sin(s.lat)) - std::atanh(std::sin(start.lat)));
+  }
+  return s;
+}
+
+}  // namespace
+
+Trajectory::Trajectory(const config::Scenario& scenario)
+    : earth_(scenario.earth), dt_ns_(scenario.cosim.dt_ns), steps_(scenario.cosim.steps) {
+  const auto& v = scenario.vehicle;
+  if (!v.replay_path.empty()) throw config::ConfigError(scenario.source + ": vehicle.replay: replay is not supported by this trajectory generator");
+  if (v.legs.empty()) throw config::ConfigError(scenario.source + ": vehicle.legs: must not be empty");
+  model::VehicleState at_start;
+  at_start.lat = v.start_lat;
+  at_start.lon = v.start_lon;
+  std::int64_t first = 0;
+  for (const auto& leg : v.legs) {
+    at_start.speed = leg.speed;
+    at_start.course = std::fmod(leg.course + kTwoPi, kTwoPi);
+    at_start.vn = leg.speed * std::cos(leg.course);
+    at_start.ve = leg.speed * std::sin(leg.course);
+    legs_.push_back({first, at_start});
+    const std::int64_t leg_steps = std::llround(leg.duration * 1e9) / dt_ns_;
+    at_start = fly(at_start, earth_, model::step_time_s(leg_steps, dt_ns_));
+    if (!(std::fabs(at_start.lat) < 1.5707963267948966)) {
+      throw config::ConfigError(scenario.source + ": vehicle.legs: a leg would take the latitude to +-90 deg");
+    }
+    first += leg_steps;
+  }
+  if (first < steps_) {
+    throw config::ConfigError(scenario.source + ": vehicle.legs: the legs cover " + std::to_string(first) +
+                              " steps but the run has " + std::to_string(steps_));
+  }
+}
+
+model::VehicleState Trajectory::at(std::int64_t step) const {
+  // The leg flown over [t_k, t_k + dt): the last leg whose first step is <= k.
+  std::size_t i = legs_.size() - 1;
+  while (i > 0 && legs_[i].first_step > step) --i;
+  const LegStart& leg = legs_[i];
+  return fly(leg.state, earth_, model::step_time_s(step - leg.first_step, dt_ns_));
+}
+
+model::Instruments instruments(const model::VehicleState& truth, const config::InstrumentErrors& errors) {
+  model::Instruments m;
+  m.speed = (1.0 + errors.speed_scale) * truth.speed + errors.speed_bias;
+  m.lat = truth.lat + errors.lat_bias;
+  return m;
+}
+
+}  // namespace gyrocosim::trajectory

@@ -1,0 +1,1 @@
+# Generated IDL code lives in its own target (added by the co-simulation work).

@@ -1,0 +1,18 @@
+include(GoogleTest)
+
+# Unit tests: tests/unit/<name>_test.cpp, one executable each, pure cores without DDS.
+file(GLOB unit_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/unit/*_test.cpp)
+foreach(src ${unit_sources})
+  get_filename_component(name ${src} NAME_WE)
+  add_executable(${name} ${src})
+  target_compile_options(${name} PRIVATE ${GYROCOSIM_WARNINGS})
+  target_link_libraries(${name} PRIVATE gyrocosim::model gyrocosim::config gyrocosim::laws
+                        gyrocosim::trajectory gyrocosim::stability gyrocosim::output gyrocosim::sim
+                        GTest::gtest GTest::gtest_main)
+  set_target_properties(${name} PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/tests)
+  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES LABELS unit)
+endforeach()
+
+if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/integration/CMakeLists.txt)
+  add_subdirectory(integration)
+endif()
