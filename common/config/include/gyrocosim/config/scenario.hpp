@@ -83,6 +83,8 @@ enum Section : unsigned {
   kVehicle = 1u << 4,
   kCosim = 1u << 5,
   kAllSections = 0x3fu,
+  // What the co-simulation (gyro-sim and the services) needs; earth is always optional.
+  kCosimSections = kGyrosphere | kCorrection | kVehicle | kCosim,
 };
 
 struct Scenario {
@@ -99,9 +101,9 @@ struct Scenario {
 };
 
 // Parse and validate; throws ConfigError naming file, key, value and allowed range.
-Scenario load_scenario(const std::string& path, unsigned required = kAllSections);
+Scenario load_scenario(const std::string& path, unsigned required = kCosimSections);
 Scenario parse_scenario(const std::string& yaml_text, const std::string& source,
-                        unsigned required = kAllSections);
+                        unsigned required = kCosimSections);
 
 // The resolved configuration as a JSON object (SI units, radians), for summary.json.
 std::string resolved_json(const Scenario& scenario);

@@ -1,0 +1,112 @@
+// The run directory: rows read back exactly, headers as the contract says, alpha figures.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+
+#include "gyrocosim/output/csv_writer.hpp"
+#include "gyrocosim/output/run_directory.hpp"
+
+namespace fs = std::filesystem;
+
+namespace {
+std::string read_all(const fs::path& p) {
+  std::ifstream in(p);
+  std::stringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+fs::path temp_dir() {
+  char tmpl[] = "/tmp/gyrocosim-output-test-XXXXXX";
+  const char* d = mkdtemp(tmpl);
+  EXPECT_NE(d, nullptr);
+  return d;
+}
+}  // namespace
+
+TEST(Csv, SeventeenDigitsReadBackExactly) {
+  const double values[] = {M_PI, -1.0 / 3.0, 1e-300, 6.02214076e23};
+  const std::string row = gyrocosim::output::format_row(42, 0.1 * 3, values, 4);
+  std::stringstream in(row);
+  std::string cell;
+  std::getline(in, cell, ',');
+  EXPECT_EQ(cell, "42");
+  std::getline(in, cell, ',');
+  EXPECT_EQ(std::strtod(cell.c_str(), nullptr), 0.1 * 3);
+  for (double v : values) {
+    std::getline(in, cell, ',');
+    EXPECT_EQ(std::strtod(cell.c_str(), nullptr), v) << cell;
+  }
+  EXPECT_EQ(row.back(), '\n');
+}
+
+TEST(Csv, TablesHaveTheContractHeadersAndOneRowPerStep) {
+  const fs::path dir = temp_dir();
+  {
+    gyrocosim::output::RunTables t(dir.string());
+    for (int k = 0; k < 3; ++k) {
+      t.truth(k, 0.1 * k, {1, 2, 3, 4});
+      t.measurement(k, 0.1 * k, {5, 6, 7});
+      t.torques(k, 0.1 * k, {8, 9, 10, 11});
+      t.vehicle(k, 0.1 * k, {1, 2, 3, 4, 5, 6});
+    }
+    t.close();
+  }
+  EXPECT_EQ(read_all(dir / "truth.csv").substr(0, 28), "step,t,alpha,beta,gamma,delt");
+  EXPECT_EQ(read_all(dir / "measurements.csv"),
+            "step,t,beta,gamma,psi_plus_alpha\n0,0,5,6,7\n1,0.10000000000000001,5,6,7\n2,0.20000000000000001,5,6,7\n");
+  EXPECT_EQ(read_all(dir / "torques.csv").substr(0, 33), "step,t,m_zeta,m_xstar,m_z,m_y1\n0,");
+  EXPECT_EQ(read_all(dir / "vehicle.csv").substr(0, 38), "step,t,lat,lon,vn,ve,course,speed\n0,0,");
+  fs::remove_all(dir);
+}
+
+TEST(Csv, FlushedRowsAreOnDiskBeforeClose) {
+  const fs::path dir = temp_dir();
+  gyrocosim::output::CsvWriter w((dir / "x.csv").string(), {"step", "t", "a"}, 2);
+  w.write_row(0, 0.0, {1.0});
+  EXPECT_EQ(read_all(dir / "x.csv"), "step,t,a\n");  // buffered: one row, interval 2
+  w.write_row(1, 0.5, {2.0});
+  EXPECT_EQ(read_all(dir / "x.csv"), "step,t,a\n0,0,1\n1,0.5,2\n");
+  w.close();
+  fs::remove_all(dir);
+}
+
+TEST(AlphaStats, DecayFigures) {
+  gyrocosim::output::AlphaTracker tr;
+  const double a0 = 1e-2;
+  // alpha = a0 exp(-t/10) cos(t): crosses 1/e first near t = 1.2, settles below 1% after ~46 s.
+  double last_above = 0;
+  double first_1e = -1;
+  for (int k = 0; k <= 1000; ++k) {
+    const double t = 0.1 * k;
+    const double a = a0 * std::exp(-t / 10) * std::cos(t);
+    if (first_1e < 0 && std::fabs(a) <= a0 / std::exp(1.0)) first_1e = t;
+    if (std::fabs(a) >= 0.01 * a0) last_above = t;
+    tr.add(t, a);
+  }
+  const auto s = tr.stats();
+  EXPECT_NEAR(s.max_abs_alpha_deg, a0 * 180 / M_PI, 1e-15);
+  ASSERT_TRUE(s.t_1e_s.has_value());
+  EXPECT_DOUBLE_EQ(*s.t_1e_s, first_1e);
+  EXPECT_LT(*s.t_1e_s, 1.3);
+  ASSERT_TRUE(s.t_1pct_settle_s.has_value());
+  EXPECT_NEAR(*s.t_1pct_settle_s, last_above + 0.1, 1e-9);
+  EXPECT_GT(*s.t_1pct_settle_s, 40.0);
+}
+
+TEST(AlphaStats, NullWhereTheyDoNotApply) {
+  gyrocosim::output::AlphaTracker zero;
+  zero.add(0, 0);
+  zero.add(1, 1e-9);
+  EXPECT_FALSE(zero.stats().t_1e_s.has_value());
+  EXPECT_FALSE(zero.stats().t_1pct_settle_s.has_value());
+  gyrocosim::output::AlphaTracker growing;
+  growing.add(0, 1e-3);
+  growing.add(1, 2e-3);
+  EXPECT_FALSE(growing.stats().t_1e_s.has_value());
+  EXPECT_FALSE(growing.stats().t_1pct_settle_s.has_value());
+}
