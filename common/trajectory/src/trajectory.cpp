@@ -32,7 +32,10 @@ model::VehicleState fly(const model::VehicleState& start, const model::EarthPara
 Trajectory::Trajectory(const config::Scenario& scenario)
     : earth_(scenario.earth), dt_ns_(scenario.cosim.dt_ns), steps_(scenario.cosim.steps) {
   const auto& v = scenario.vehicle;
-  if (!v.replay_path.empty()) throw config::ConfigError(scenario.source + ": vehicle.replay: replay is not supported by this trajectory generator");
+  if (!v.replay_path.empty()) {
+    replay_ = read_vehicle_csv(v.replay_path, dt_ns_, steps_);
+    return;
+  }
   if (v.legs.empty()) throw config::ConfigError(scenario.source + ": vehicle.legs: must not be empty");
   model::VehicleState at_start;
   at_start.lat = v.start_lat;
@@ -58,6 +61,7 @@ Trajectory::Trajectory(const config::Scenario& scenario)
 }
 
 model::VehicleState Trajectory::at(std::int64_t step) const {
+  if (!replay_.empty()) return replay_.at(static_cast<std::size_t>(step));
   // The leg flown over [t_k, t_k + dt): the last leg whose first step is <= k.
   std::size_t i = legs_.size() - 1;
   while (i > 0 && legs_[i].first_step > step) --i;

@@ -1,7 +1,7 @@
 #pragma once
-// The vehicle's motion from the scenario's legs, in closed form at every step:
-// within a leg v_N and v_E are constant, so phi is linear in t and the longitude
-// follows from lon' = v_E / (R cos phi) exactly.
+// The vehicle's motion at every step: from the scenario's legs, in closed form (within a
+// leg v_N and v_E are constant, so phi is linear in t and the longitude follows from
+// lon' = v_E / (R cos phi) exactly), or played back from a recorded vehicle.csv.
 #include <cstdint>
 #include <vector>
 
@@ -12,7 +12,8 @@ namespace gyrocosim::trajectory {
 
 class Trajectory {
  public:
-  // Validates that the legs cover the run and keep |lat| < 90 deg (config::ConfigError).
+  // Validates that the legs (or the recording) cover the run and keep |lat| < 90 deg;
+  // throws config::ConfigError naming the file, line and column otherwise.
   explicit Trajectory(const config::Scenario& scenario);
   // The true motion at t_k = k dt; the velocity is that of the leg flown over [t_k, t_k + dt).
   model::VehicleState at(std::int64_t step) const;
@@ -27,7 +28,12 @@ class Trajectory {
   std::int64_t dt_ns_ = 0;
   std::int64_t steps_ = 0;
   std::vector<LegStart> legs_;
+  std::vector<model::VehicleState> replay_;  // one row per step when playing back
 };
+
+// Reads a vehicle.csv of the run-directory contract; `dt_ns` and `steps` are the run's.
+std::vector<model::VehicleState> read_vehicle_csv(const std::string& path, std::int64_t dt_ns,
+                                                  std::int64_t steps);
 
 // What the instruments report for the true motion, with the scenario's errors.
 model::Instruments instruments(const model::VehicleState& truth, const config::InstrumentErrors& errors);

@@ -1,0 +1,154 @@
+// gyro-stability: the sufficient stability conditions of section 2 over the box of section 4.
+//   gyro-stability SCENARIO.yaml [--phi-max DEG] [--vn-max M_S] [--ve-max M_S] [--json] [--png FILE]
+// Exit 0 with the analysis (whether or not the conditions hold), 1 for a bad scenario file
+// or a failed PNG, 2 for bad command-line arguments.
+#include <cerrno>
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <exception>
+#include <iostream>
+#include <optional>
+#include <string>
+
+#include "gyrocosim/config/error.hpp"
+#include "gyrocosim/config/scenario.hpp"
+#include "gyrocosim/stability/box_analysis.hpp"
+#include "gyrocosim/stability/report.hpp"
+
+namespace {
+
+namespace gc = gyrocosim::config;
+namespace gs = gyrocosim::stability;
+
+constexpr double kDegToRad = 0.017453292519943295769;
+
+constexpr const char* kUsage =
+    "usage: gyro-stability SCENARIO.yaml [--phi-max DEG] [--vn-max M_S] [--ve-max M_S] [--json] [--png FILE]\n"
+    "  Evaluates the sufficient stability conditions (2.19) of Roitenberg (1965) ((3.3) for a\n"
+    "  single-rotor gyrosphere) over |phi| <= phi_max, |v_N| <= vn_max, |v_E| <= ve_max.\n"
+    "  Reads the sections earth (optional), gyrosphere, correction and stability; the options\n"
+    "  override the stability section's box. --json prints one JSON object; --png writes a map\n"
+    "  of the admissible region in (phi, v_N). For a single rotor a33_star and min_delta_star\n"
+    "  are null. Exit 0 whether the conditions hold or not (see the verdict / \"holds\").\n";
+
+struct UsageError {
+  std::string message;
+};
+
+struct Options {
+  std::string scenario;
+  std::optional<double> phi_max_deg, vn_max, ve_max;
+  bool json = false;
+  std::string png;
+};
+
+// A finite number in [0, hi) (hi = +inf: any finite number >= 0).
+double parse_number(const std::string& arg, const char* text, double hi, const char* range) {
+  errno = 0;
+  char* end = nullptr;
+  const double v = std::strtod(text, &end);
+  if (end == text || *end != '\0' || errno == ERANGE || !std::isfinite(v) || !(v >= 0.0) || !(v < hi)) {
+    throw UsageError{arg + " " + text + ": expected a number in " + range};
+  }
+  return v;
+}
+
+Options parse_args(int argc, char** argv) {
+  Options o;
+  for (int i = 1; i < argc; ++i) {
+    const std::string a = argv[i];
+    const auto value = [&]() -> const char* {
+      if (i + 1 >= argc) throw UsageError{a + ": missing value"};
+      return argv[++i];
+    };
+    if (a == "--json") {
+      o.json = true;
+    } else if (a == "--phi-max") {
+      o.phi_max_deg = parse_number(a, value(), 90.0, "[0, 90) deg");
+    } else if (a == "--vn-max") {
+      o.vn_max = parse_number(a, value(), HUGE_VAL, "[0, inf) m/s");
+    } else if (a == "--ve-max") {
+      o.ve_max = parse_number(a, value(), HUGE_VAL, "[0, inf) m/s");
+    } else if (a == "--png") {
+      o.png = value();
+      if (o.png.empty()) throw UsageError{"--png: empty file name"};
+    } else if (a.size() > 1 && a[0] == '-') {
+      throw UsageError{a + ": unknown option"};
+    } else if (o.scenario.empty()) {
+      o.scenario = a;
+    } else {
+      throw UsageError{a + ": only one scenario file may be given (already have " + o.scenario + ")"};
+    }
+  }
+  if (o.scenario.empty()) throw UsageError{"SCENARIO.yaml: missing scenario file"};
+  return o;
+}
+
+// The section-2 analysis is of the law (1.2)-(1.3) only (single_rotor: its section-3 restriction).
+void check_law(const gc::Scenario& s) {
+  const std::string& law = s.correction.law;
+  const bool single = s.gyrosphere.model == gc::GyroModel::single_rotor;
+  if (law == "roitenberg1965" || (single && law == "single_rotor")) return;
+  throw gc::ConfigError(s.source + ": correction.law = " + law +
+                        ": gyro-stability analyses only the law (1.2)-(1.3) (roitenberg1965" +
+                        (single ? ", or single_rotor" : "") + ")");
+}
+
+int run(const Options& o) {
+  const gc::Scenario s = gc::load_scenario(o.scenario, gc::kGyrosphere | gc::kCorrection | gc::kStability);
+  check_law(s);
+  std::optional<gs::Section2> model;
+  try {
+    model.emplace(s.gyrosphere.params, s.correction.gains, s.earth, s.stability.s, s.gyrosphere.model);
+  } catch (const gc::ConfigError& e) {
+    throw gc::ConfigError(s.source + ": " + e.what());
+  }
+  gs::Box box{s.stability.phi_max, s.stability.vn_max, s.stability.ve_max};
+  if (o.phi_max_deg) box.phi_max = *o.phi_max_deg * kDegToRad;
+  if (o.vn_max) box.vn_max = *o.vn_max;
+  if (o.ve_max) box.ve_max = *o.ve_max;
+
+  const gs::BoxReport report = gs::analyse_box(*model, box);
+  if (!o.png.empty()) gs::write_admissible_map_png(*model, report, o.png);
+  if (o.json) {
+    std::cout << gs::report_json(*model, report) << "\n";
+  } else {
+    std::cout << gs::report_table(*model, report, s.name + " (" + s.source + ")");
+    if (!o.png.empty()) std::cout << "Map of the admissible region: " << o.png << "\n";
+  }
+  std::cout.flush();
+  if (!std::cout) {
+    std::cerr << "gyro-stability: cannot write the output\n";
+    return 1;
+  }
+  return 0;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  Options options;
+  try {
+    for (int i = 1; i < argc; ++i) {
+      const std::string a = argv[i];
+      if (a == "-h" || a == "--help") {
+        std::cout << kUsage;
+        return 0;
+      }
+    }
+    options = parse_args(argc, argv);
+  } catch (const UsageError& e) {
+    std::cerr << "gyro-stability: usage error: " << e.message << "\n" << kUsage;
+    return 2;
+  }
+  try {
+    return run(options);
+  } catch (const gc::ConfigError& e) {
+    std::cerr << "gyro-stability: " << e.what() << "\n";
+    return 1;
+  } catch (const std::exception& e) {
+    std::cerr << "gyro-stability: error: " << e.what() << "\n";
+    return 1;
+  }
+}
