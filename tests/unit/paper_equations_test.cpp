@@ -7,6 +7,7 @@
 #include <array>
 #include <cmath>
 #include <complex>
+#include <functional>
 #include <random>
 #include <string>
 #include <vector>
@@ -248,10 +249,11 @@ Eigen::Matrix4d closed_loop_jacobian(const Case& c, double h) {
   return j;
 }
 
-// h = 1e-5: the truncation error h^2/6 |f'''| is below 1e-10 * (largest gain ~ K/Xi ~ 5) and
-// the rounding error eps |f| / h is below 1e-15 * 10 / 1e-5 = 1e-9... for the largest terms;
-// both stay under the tolerance 1e-9 |A| + 1e-12, while the smallest entries that a wrong sign
-// would flip are U cos(85 deg) ~ 6e-6 and (Xi/H)(v_N/R) ~ 1e-5 at v_N = 60 m/s.
+// Step h = 1e-5: the truncation error (h^2/6)|f'''| is ~1e-10 |A| (the third derivatives are
+// of the size of the gains, K/H, K/Xi); the rounding error eps_mach |terms of f| / h is
+// ~1e-16 * 1e-3 / 1e-5 = 1e-14 (the terms of f are at most (v/R) tan phi ~ 1e-3 rad/s). Both
+// are below the tolerance 1e-9 |A| + 1e-12, which is far below the smallest entries a wrong
+// sign would flip: U cos(85 deg) ~ 6e-6 1/s and (Xi/H)(v_N/R) ~ 1e-5 1/s at v_N = 60 m/s.
 void expect_jacobian_matches(const Eigen::MatrixXd& numeric, const Eigen::MatrixXd& paper, const std::string& where) {
   for (int r = 0; r < paper.rows(); ++r) {
     for (int col = 0; col < paper.cols(); ++col) {
@@ -325,151 +327,167 @@ TEST(Equations32, JacobianOfSingleRotorClosedLoopIsThreeTwo) {
   }
 }
 
-// A vehicle whose speed and course change every step.
-struct Motion {
-  double speed, course;
-};
-Motion wandering(int k, double dt) {
-  const double t = k * dt;
-  return Motion{300.0 + 290.0 * std::sin(0.013 * t), 0.7 * std::sin(0.05 * t) + 0.002 * k};
+// (1.6) at the level of (1.5): at alpha = beta = gamma = delta = 0 the closed-loop rates vanish
+// whatever v_N, v_E and phi are at that instant, so zero solves (1.5) for any v(t), phi(t).
+TEST(Equilibrium16, ClosedLoopRatesVanishAtZeroForAnyMotion) {
+  std::mt19937_64 rng(16);
+  for (int i = 0; i < 2000; ++i) {
+    const Case c = random_case(rng, i);
+    const GyroRates r = closed_loop_rates(c, GyroAngles{});
+    // Every term of (1.5) at zero is a multiple of U or v/R (times tan phi at most).
+    const double scale = (c.earth.rotation_rate + (std::fabs(c.vn) + std::fabs(c.ve)) / c.earth.radius) *
+                         (1.0 + std::fabs(std::tan(c.lat))) * (1.0 + 1.0 / std::fabs(std::sin(c.gyro.epsilon)));
+    for (double rate : {r.alpha, r.beta, r.gamma, r.delta}) EXPECT_LE(std::fabs(rate), 1e-14 * scale) << "case " << i;
+  }
 }
 
-// (1.6): started at the equilibrium, the closed loop stays there for any v(t).
-void expect_equilibrium_holds(const config::Scenario& s, double start_lat) {
+using SpeedCourse = std::function<std::array<double, 2>(double t)>;
+
+// The closed loop through make_law / make_plant / advance from zero; returns the largest
+// |angle| seen. phi advances with phi' = v_N/R, v_N held over each step as in the plant.
+double run_from_equilibrium(const config::Scenario& s, double start_lat, double dt, double duration,
+                            const SpeedCourse& motion, double* lat_travelled = nullptr) {
   const auto law = laws::make_law(s);
   const auto plant =
       model::make_plant(s.gyrosphere.model, s.gyrosphere.params, s.earth, GyroAngles{}, s.gyrosphere.solver);
-  const double dt = 0.1;
   double lat = start_lat;
   double worst = 0.0;
-  for (int k = 0; k < 3000; ++k) {
-    const Motion mv = wandering(k, dt);
+  const int steps = static_cast<int>(std::lround(duration / dt));
+  for (int k = 0; k < steps; ++k) {
+    const double t = k * dt;
+    const std::array<double, 2> sc = motion(t);
     model::VehicleState v;
     v.lat = lat;
-    v.speed = mv.speed;
-    v.course = mv.course;
-    v.vn = mv.speed * std::cos(mv.course);
-    v.ve = mv.speed * std::sin(mv.course);
-    const Torques m = law->torques(model::measure(plant->state(), v.course), model::Instruments{v.speed, v.lat}, k * dt);
-    laws::check_finite(m, law->name(), k * dt);
+    v.speed = sc[0];
+    v.course = sc[1];
+    v.vn = sc[0] * std::cos(sc[1]);
+    v.ve = sc[0] * std::sin(sc[1]);
+    const Torques m = law->torques(model::measure(plant->state(), v.course), model::Instruments{v.speed, v.lat}, t);
+    laws::check_finite(m, law->name(), t);
     plant->advance(v, m, dt);
-    lat += v.vn / s.earth.radius * dt;  // phi' = v_N/R with v_N held over the step
+    lat += v.vn / s.earth.radius * dt;
     const GyroAngles& x = plant->state();
     for (double angle : {x.alpha, x.beta, x.gamma, x.delta}) worst = std::max(worst, std::fabs(angle));
   }
-  EXPECT_LT(worst, 1e-12);
-  EXPECT_GT(std::fabs(lat - start_lat), 0.01);  // the vehicle really moved in latitude
+  if (lat_travelled != nullptr) *lat_travelled = lat - start_lat;
+  return worst;
 }
 
-TEST(Equilibrium16, TwoRotorStaysAtZeroUnderAnyMotion) {
+config::Scenario section4_scenario(const std::string& law = "roitenberg1965") {
   config::Scenario s;
   s.source = "test";
   s.gyrosphere.params = section4_gyro();
   s.correction.gains = section4_gains();
-  for (double lat : {60 * kDeg, -20 * kDeg, 80 * kDeg}) expect_equilibrium_holds(s, lat);
+  s.correction.law = law;
+  return s;
 }
 
-TEST(Equilibrium16, SingleRotorStaysAtZeroUnderAnyMotion) {
-  for (double lat : {60 * kDeg, -20 * kDeg}) expect_equilibrium_holds(single_rotor_scenario(), lat);
+// East-west flight keeps phi constant, so the law's phi (sampled) and the plant's phi agree
+// exactly; speed (through zero, so the course flips) changes every step.
+std::array<double, 2> east_west(double t) {
+  const double signed_speed = 600.0 * std::sin(0.021 * t) + 37.0 * std::sin(1.3 * t);
+  return {std::fabs(signed_speed), signed_speed >= 0 ? kPi / 2 : -kPi / 2};
 }
 
-// Modal solution of x' = A x: x(t) = V exp(Lambda t) V^-1 x0.
-Eigen::Vector4d modal_solution(const Eigen::EigenSolver<Eigen::Matrix4d>& eig, const Eigen::Vector4cd& z0, double t) {
-  Eigen::Vector4cd z = z0;
-  for (int i = 0; i < 4; ++i) z(i) *= std::exp(eig.eigenvalues()(i) * t);
-  return (eig.eigenvectors() * z).real();
+TEST(Equilibrium16, PlantStaysAtZeroUnderVaryingEastWestMotion) {
+  for (double lat : {60 * kDeg, -20 * kDeg, 84 * kDeg}) {
+    EXPECT_LT(run_from_equilibrium(section4_scenario(), lat, 0.1, 600.0, east_west), 1e-12) << "two rotor, lat " << lat;
+    EXPECT_LT(run_from_equilibrium(single_rotor_scenario(), lat, 0.1, 600.0, east_west), 1e-12)
+        << "single rotor, lat " << lat;
+  }
 }
 
-// Small initial errors of the nonlinear plant + law decay as the frozen-time eigenvalues
-// of (1.7) predict. Constant motion with v_N = 0 keeps phi, hence A, constant.
-void expect_decay_as_predicted(double ve) {
-  const GyroParams gyro = section4_gyro();
-  const LawGains gains = section4_gains();
-  const EarthParams earth;
-  const double lat = 60 * kDeg;
-  const Eigen::Matrix4d a = model::variational_matrix(gyro, earth, gains, lat, 0.0, ve);
-  const Eigen::EigenSolver<Eigen::Matrix4d> eig(a);
-  const Eigen::Matrix4cd w = eig.eigenvectors().inverse();  // rows: modal coordinates
+// Speed and course changing every step, with a northward component, up to 600 m/s.
+std::array<double, 2> wandering(double t) {
+  return {300.0 + 290.0 * std::sin(0.013 * t) + 10.0 * std::sin(2.1 * t), 0.9 * std::sin(0.05 * t) + 0.3 * std::sin(1.7 * t)};
+}
 
-  config::Scenario s;
-  s.source = "test";
-  s.gyrosphere.params = gyro;
-  s.correction.gains = gains;
+// With v_N != 0 the law sees phi(t_k) while the plant's phi moves on within the step: the hold
+// leaves an O(dt) residue (forcing ~ U (v_N/R) dt/2 in alpha' and gamma'), not a drift.
+// A wrong sign in any speed term of (1.2)-(1.3) would instead drive the angles at ~v/R
+// ~ 1e-4 rad/s, i.e. to ~1e-2 rad in this run.
+TEST(Equilibrium16, LatitudeHoldLeavesOnlyAFirstOrderResidueUnderAnyMotion) {
+  for (const config::Scenario& s : {section4_scenario(), single_rotor_scenario()}) {
+    for (double lat : {60 * kDeg, -20 * kDeg}) {
+      double travelled = 0.0;
+      const double coarse = run_from_equilibrium(s, lat, 0.1, 600.0, wandering, &travelled);
+      const double fine = run_from_equilibrium(s, lat, 0.05, 600.0, wandering);
+      EXPECT_GT(std::fabs(travelled), 0.02);  // the vehicle really changed latitude
+      EXPECT_LT(coarse, 1e-6) << "lat " << lat;
+      EXPECT_GT(coarse, 1e-12) << "lat " << lat;  // the residue exists, and so does the ratio below
+      EXPECT_NEAR(coarse / fine, 2.0, 0.2) << "lat " << lat << " coarse " << coarse << " fine " << fine;
+    }
+  }
+}
+
+// The trajectory of plant + law sampled every second.
+std::vector<Eigen::Vector4d> run_small_error(const Eigen::Vector4d& x0, double ve, double lat, double dt,
+                                             double duration) {
+  const config::Scenario s = section4_scenario();
   const auto law = laws::make_law(s);
-  const Eigen::Vector4d x0(2e-5, -1e-5, 3e-5, 2e-5);
-  const auto plant = model::make_plant(model::GyroModel::two_rotor, gyro, earth, GyroAngles{x0(0), x0(1), x0(2), x0(3)},
-                                       model::SolverConfig{});
-  const Eigen::Vector4cd z0 = w * x0.cast<std::complex<double>>();
-
-  // The torques are held over each step; at dt = 0.01 s the hold shifts the closed-loop
-  // rates by O(dt K/H) relative ~ 4%% of ... kept small by the short step (see tolerance).
-  const double dt = 0.01;
-  const int steps = 60000;  // 600 s: the slow pair decays by exp(-0.009 * 600) ~ 1/200
+  const auto plant = model::make_plant(model::GyroModel::two_rotor, s.gyrosphere.params, s.earth,
+                                       GyroAngles{x0(0), x0(1), x0(2), x0(3)}, s.gyrosphere.solver);
   model::VehicleState v;
   v.lat = lat;
   v.ve = ve;
   v.speed = std::fabs(ve);
   v.course = ve >= 0 ? kPi / 2 : -kPi / 2;
-  std::vector<double> times;
-  std::vector<Eigen::Vector4cd> modal;
-  double worst_gap = 0.0;
-  for (int k = 1; k <= steps; ++k) {
+  const int per_second = static_cast<int>(std::lround(1.0 / dt));
+  std::vector<Eigen::Vector4d> samples{x0};
+  for (int k = 1; k <= static_cast<int>(std::lround(duration / dt)); ++k) {
     const Torques m = law->torques(model::measure(plant->state(), v.course), model::Instruments{v.speed, lat}, 0);
     plant->advance(v, m, dt);
-    const GyroAngles& x = plant->state();
-    const Eigen::Vector4d xv(x.alpha, x.beta, x.gamma, x.delta);
-    const double t = k * dt;
-    worst_gap = std::max(worst_gap, (xv - modal_solution(eig, z0, t)).cwiseAbs().maxCoeff());
-    if (k % 100 == 0) {
-      times.push_back(t);
-      modal.push_back(w * xv.cast<std::complex<double>>());
+    if (k % per_second == 0) {
+      const GyroAngles& x = plant->state();
+      samples.emplace_back(x.alpha, x.beta, x.gamma, x.delta);
     }
   }
-  // The whole trajectory follows the modal solution of (1.7).
-  EXPECT_LT(worst_gap, 1e-3 * x0.cwiseAbs().maxCoeff()) << "ve " << ve;
-
-  // Least-squares slope of log|z_i| (decay rate) and of the unwrapped arg z_i (frequency).
-  for (int i = 0; i < 4; ++i) {
-    const std::complex<double> lambda = eig.eigenvalues()(i);
-    double st = 0, sl = 0, sa = 0, stt = 0, stl = 0, sta = 0, phase = std::arg(modal.front()(i)), prev = phase;
-    const double n = static_cast<double>(times.size());
-    for (std::size_t k = 0; k < times.size(); ++k) {
-      const double t = times[k];
-      const double arg = std::arg(modal[k](i));
-      double d = arg - prev;
-      while (d > kPi) d -= 2 * kPi;
-      while (d < -kPi) d += 2 * kPi;
-      phase = k == 0 ? arg : phase + d;
-      prev = arg;
-      const double l = std::log(std::abs(modal[k](i)));
-      st += t;
-      stt += t * t;
-      sl += l;
-      stl += t * l;
-      sa += phase;
-      sta += t * phase;
-    }
-    const double decay = (n * stl - st * sl) / (n * stt - st * st);
-    const double frequency = (n * sta - st * sa) / (n * stt - st * st);
-    EXPECT_NEAR(decay, lambda.real(), 2e-3 * std::abs(lambda)) << "mode " << i << " lambda " << lambda << " ve " << ve;
-    EXPECT_NEAR(frequency, lambda.imag(), 2e-3 * std::abs(lambda)) << "mode " << i << " lambda " << lambda << " ve " << ve;
-  }
+  return samples;
 }
 
-TEST(Eigenvalues17, SmallErrorsDecayAtFrozenEigenvalueRatesAtRest) { expect_decay_as_predicted(0.0); }
-TEST(Eigenvalues17, SmallErrorsDecayAtFrozenEigenvalueRatesFlyingEast) { expect_decay_as_predicted(300.0); }
+// Small initial errors of the nonlinear plant + law evolve as the modal solution
+// x(t) = V exp(Lambda t) V^-1 x0 built from the frozen-time eigenvalues of (1.7) (v_N = 0
+// keeps phi and so A constant). The torque hold shifts the plant by O(dt); two step sizes
+// and Richardson extrapolation remove that, leaving the nonlinearity, O(|x|) ~ 1e-6 relative.
+void expect_modal_evolution(double ve) {
+  const double lat = 60 * kDeg;
+  const Eigen::Matrix4d a =
+      model::variational_matrix(section4_gyro(), EarthParams{}, section4_gains(), lat, 0.0, ve);
+  const Eigen::EigenSolver<Eigen::Matrix4d> eig(a);
+  for (int i = 0; i < 4; ++i) ASSERT_LT(eig.eigenvalues()(i).real(), 0.0);  // section 4: stable
+  const Eigen::Vector4d x0(2e-8, -1e-8, 3e-8, 2e-8);
+  const Eigen::Vector4cd z0 = eig.eigenvectors().inverse() * x0.cast<std::complex<double>>();
+  const double duration = 600.0;  // the slow pair (Re ~ -0.009) decays by ~1/200
+  const auto coarse = run_small_error(x0, ve, lat, 0.01, duration);
+  const auto fine = run_small_error(x0, ve, lat, 0.005, duration);
+  double peak = 0.0, gap_coarse = 0.0, gap_fine = 0.0, gap_extrapolated = 0.0;
+  for (std::size_t k = 0; k < coarse.size(); ++k) {
+    Eigen::Vector4cd z = z0;
+    for (int i = 0; i < 4; ++i) z(i) *= std::exp(eig.eigenvalues()(i) * static_cast<double>(k));
+    const Eigen::Vector4d modal = (eig.eigenvectors() * z).real();
+    peak = std::max(peak, modal.cwiseAbs().maxCoeff());
+    gap_coarse = std::max(gap_coarse, (coarse[k] - modal).cwiseAbs().maxCoeff());
+    gap_fine = std::max(gap_fine, (fine[k] - modal).cwiseAbs().maxCoeff());
+    gap_extrapolated = std::max(gap_extrapolated, (2.0 * fine[k] - coarse[k] - modal).cwiseAbs().maxCoeff());
+  }
+  EXPECT_LT(gap_coarse, 1e-3 * peak) << "ve " << ve;
+  EXPECT_NEAR(gap_coarse / gap_fine, 2.0, 0.2) << "ve " << ve;  // the gap is the first-order hold error
+  EXPECT_LT(gap_extrapolated, 1e-5 * peak) << "ve " << ve << " peak " << peak;
+}
 
-// MODEL.md "A fair baseline": the law with v = 0 settles at the classical speed deviation
-// alpha ~ atan(v_N / (R U cos phi + v_E)).
+TEST(Eigenvalues17, SmallErrorsEvolveAsTheFrozenModesPredictAtRest) { expect_modal_evolution(0.0); }
+TEST(Eigenvalues17, SmallErrorsEvolveAsTheFrozenModesPredictFlyingEast) { expect_modal_evolution(300.0); }
+TEST(Eigenvalues17, SmallErrorsEvolveAsTheFrozenModesPredictFlyingWest) { expect_modal_evolution(-600.0); }
+
+// MODEL.md "A fair baseline": the law with v = 0 settles at about the classical speed
+// deviation alpha = atan(v_N / (R U cos phi + v_E)). That value balances the first equation
+// of (1.1) without the law's mu K sin(beta); the test bounds the difference by that term.
 TEST(Baseline, SpeedUncorrectedSettlesAtClassicalDeviation) {
-  config::Scenario s;
-  s.source = "test";
-  s.gyrosphere.params = section4_gyro();
-  s.correction.gains = section4_gains();
-  s.correction.law = "speed_uncorrected";
+  const config::Scenario s = section4_scenario("speed_uncorrected");
   const auto law = laws::make_law(s);
   const double lat = 50 * kDeg;
-  for (const auto& v : {std::array<double, 2>{200, 0}, {-150, 100}, {100, -200}}) {
+  const double U = s.earth.rotation_rate, R = s.earth.radius;
+  for (const auto& v : {std::array<double, 2>{200, 0}, {-150, 100}, {100, -200}, {400, 30}}) {
     const double vn = v[0], ve = v[1], psi = std::atan2(ve, vn), speed = std::hypot(vn, ve);
     auto f = [&](const Eigen::Vector4d& x) {
       const GyroAngles g{x(0), x(1), x(2), x(3)};
@@ -488,11 +506,16 @@ TEST(Baseline, SpeedUncorrectedSettlesAtClassicalDeviation) {
       }
       x -= j.partialPivLu().solve(f(x));
     }
-    ASSERT_LT(f(x).cwiseAbs().maxCoeff(), 1e-15);
-    const double classical = std::atan(vn / (s.earth.radius * s.earth.rotation_rate * std::cos(lat) + ve));
-    // mu K sin(beta) in M_zeta shifts the balance u1 cos a + u2 sin a = 0 by about mu relative.
-    EXPECT_NEAR(x(0), classical, 2 * s.correction.gains.mu * std::fabs(classical)) << "vn " << vn << " ve " << ve;
-    EXPECT_GT(std::fabs(x(0)), 0.05);  // a real deviation, not zero
+    ASSERT_LT(f(x).cwiseAbs().maxCoeff(), 1e-16);
+    const double classical = std::atan(vn / (R * U * std::cos(lat) + ve));
+    // First equation at rest: H* (u1 cos a + u2 sin a) cos b = -mu K sin b, so alpha leaves
+    // the classical angle by about mu K tan(b) / (H* |(u1, u2)|).
+    const double h_star = 2 * s.gyrosphere.params.B * std::cos(s.gyrosphere.params.epsilon - x(3));
+    const double u_horizontal = std::hypot(vn / R, U * std::cos(lat) + ve / R);
+    const double shift = s.correction.gains.mu * s.correction.gains.K * std::fabs(std::tan(x(1))) / (h_star * u_horizontal);
+    EXPECT_NEAR(x(0), classical, 1.5 * shift + 1e-9) << "vn " << vn << " ve " << ve;
+    EXPECT_LT(shift, 0.05 * std::fabs(classical));  // the bound is tight compared with the deviation
+    EXPECT_GT(std::fabs(x(0)), 0.05);               // a real deviation, not zero
   }
 }
 

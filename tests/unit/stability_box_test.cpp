@@ -203,7 +203,10 @@ TEST(Section4, MaxRealEigenvalueIsNotBelowADenseGrid) {
         const double phi = kPaperBox.phi_max * (2.0 * i / (n - 1) - 1.0);
         const double vn = 600.0 * (2.0 * j / (n - 1) - 1.0), ve = 600.0 * (2.0 * k / (n - 1) - 1.0);
         const Eigen::Matrix4d a = gm::variational_matrix(m.gyro(), m.earth(), m.gains(), phi, vn, ve);
-        for (const auto& l : Eigen::EigenSolver<Eigen::Matrix4d>(a, false).eigenvalues()) dense = std::max(dense, l.real());
+        const Eigen::EigenSolver<Eigen::Matrix4d> solver(a, /*computeEigenvectors=*/false);
+        ASSERT_EQ(solver.info(), Eigen::Success);
+        const Eigen::Vector4cd ev = solver.eigenvalues();
+        for (int l = 0; l < 4; ++l) dense = std::max(dense, ev(l).real());
       }
     }
   }
@@ -243,4 +246,34 @@ TEST(Section3, SingleRotorChecksOnlyA11AndDelta) {
   EXPECT_FALSE(gs::smallest_p(m, kPaperBox).has_value());
   const gs::Extremum e = gs::max_real_eigenvalue(m, kPaperBox);
   EXPECT_LT(e.value, 0.0);
+}
+
+TEST(Section4, LargestVeMatchesTheClosedFormOfDeltaStar) {
+  // Delta* = eps2^2 - (K F3 / (2 omega2 Xi))^2 > 0 <=> |F3| < 2 omega2 Xi |eps2| / K = 9.6e-4 1/s;
+  // F3 = (H/Xi)(U cos phi + v_E/R) is largest at phi = 0, so v_Em = R (9.6e-4 - U). a11 and Delta
+  // do not depend on v_E, so this is the whole limit.
+  const gs::Section2 m = paper_model();
+  const gs::BoxLimit ve = gs::largest_box(m, kPaperBox, gs::BoxAxis::ve);
+  ASSERT_TRUE(ve.value.has_value());
+  EXPECT_FALSE(ve.at_cap);
+  const gm::EarthParams earth;
+  EXPECT_NEAR(*ve.value, earth.radius * (2.0 * 0.024 * 0.072 / 3.6 - earth.rotation_rate), 1e-3);
+}
+
+TEST(Section4, LargestBoxReportsTheCapAndNone) {
+  const gs::Section2 m = paper_model();
+  // On the equator v_N enters only through f1 = (v_N/R) tan phi = 0: no limit below the cap.
+  const gs::BoxLimit vn = gs::largest_box(m, gs::Box{0.0, 0.0, 100.0}, gs::BoxAxis::vn);
+  ASSERT_TRUE(vn.value.has_value());
+  EXPECT_TRUE(vn.at_cap);
+  EXPECT_EQ(*vn.value, gs::kSpeedCap);
+  // v_E beyond the Delta* limit (5651.6 m/s) already in the box: nothing is admissible along v_N.
+  EXPECT_FALSE(gs::largest_box(m, gs::Box{10.0 * kDeg, 0.0, 6000.0}, gs::BoxAxis::vn).value.has_value());
+  // Near the pole at v = 0, f2 -> 0 and Delta -> eps1^2 - (K s/(2 omega1 H))^2 =
+  // -(sK/H - 2 eps1^2)^2 / (4 omega1^2) <= 0 for every s: phi_m never reaches the cap.
+  const gs::BoxLimit phi = gs::largest_box(m, gs::Box{0.0, 0.0, 0.0}, gs::BoxAxis::phi);
+  ASSERT_TRUE(phi.value.has_value());
+  EXPECT_FALSE(phi.at_cap);
+  EXPECT_LT(m.conditions(89.9 * kDeg, 0.0, 0.0)[gs::kDelta], 0.0);
+  EXPECT_GT(m.conditions(*phi.value, 0.0, 0.0)[gs::kDelta], 0.0);
 }

@@ -134,12 +134,8 @@ class CvodePlant final : public Plant {
     check_cvode(CVodeSetStopTime(mem, dt), "CVodeSetStopTime");
     double t_reached = 0.0;
     const int flag = CVode(mem, dt, y_.get(), &t_reached, CV_NORMAL);
-    if (flag < 0) {
-      // The right-hand side's own error says more than CVODE's flag.
-      if (rhs_error_) std::rethrow_exception(rhs_error_);
-      check_cvode(flag, "CVode", last_message_);
-    }
-    rhs_error_ = nullptr;
+    if (rhs_error_) std::rethrow_exception(rhs_error_);  // says more than CVODE's flag
+    check_cvode(flag, "CVode", last_message_);
     if (t_reached != dt) {
       throw std::runtime_error("CVODE: CVode returned at t = " + std::to_string(t_reached) +
                                " instead of the stop time " + std::to_string(dt));
@@ -194,16 +190,18 @@ class CvodePlant final : public Plant {
     }
   }
 
-  // Exceptions must not cross CVODE's C frames: keep it and report a failure code. A
-  // singularity is recoverable (a trial step may have overshot; CVODE retries smaller).
+  // Exceptions must not cross CVODE's C frames: keep the first one and report failure.
+  // Any failure (a guard of (1.1), a non-finite input) ends the step: the guards sit 1e-6 from
+  // the singular sets, and retrying with smaller steps would only creep towards the singular
+  // time until max_steps. SUNDIALS 6.4's fixed-point solver turns an unrecoverable (-1)
+  // right-hand side into a recoverable convergence failure, so the failure is made sticky:
+  // every later call fails at once and CVODE gives up after its few retries.
   static int rhs(sunrealtype /*t*/, N_Vector y, N_Vector ydot, void* user) {
     auto* self = static_cast<CvodePlant*>(user);
+    if (self->rhs_error_) return -1;
     try {
       self->evaluate(N_VGetArrayPointer(y), N_VGetArrayPointer(ydot));
       return 0;
-    } catch (const SingularityError&) {
-      self->rhs_error_ = std::current_exception();
-      return 1;
     } catch (...) {
       self->rhs_error_ = std::current_exception();
       return -1;

@@ -1,0 +1,135 @@
+<?xml version="1.0" encoding="UTF-8" ?>
+<!--
+  gyrocosim's Fast DDS profile "lan": services on several hosts of one network
+  (GYROCOSIM_PROFILE=lan deploy/launch/<service>.sh ...). Discovery by UDPv4 multicast on
+  every interface; shared memory is still used between services on the same host.
+  The endpoint QoS is the same as in local.xml (keep the two in step when you edit);
+  the services refuse settings that break the lockstep protocol: data and status endpoints
+  must be RELIABLE, the status endpoints TRANSIENT_LOCAL, and every data history must hold
+  at least 576 samples.
+-->
+<dds xmlns="http://www.eprosima.com/XMLSchemas/fastRTPS_Profiles">
+  <profiles>
+    <transport_descriptors>
+      <transport_descriptor>
+        <transport_id>gyrocosim_shm</transport_id>
+        <type>SHM</type>
+      </transport_descriptor>
+      <!-- UDPv4 on every interface: between hosts. Restrict it with an interfaceWhiteList
+           of this host's address on the co-simulation network if it has several. -->
+      <transport_descriptor>
+        <transport_id>gyrocosim_udp</transport_id>
+        <type>UDPv4</type>
+      </transport_descriptor>
+    </transport_descriptors>
+
+    <participant profile_name="gyrocosim_participant">
+      <rtps>
+        <userTransports>
+          <transport_id>gyrocosim_shm</transport_id>
+          <transport_id>gyrocosim_udp</transport_id>
+        </userTransports>
+        <useBuiltinTransports>false</useBuiltinTransports>
+        <builtin>
+          <discovery_config>
+            <!-- A participant that vanishes without saying goodbye is dropped after 10 s;
+                 peers are detected faster through the status writers' liveliness
+                 (cosim.liveliness_timeout, set by the services). -->
+            <leaseDuration><sec>10</sec></leaseDuration>
+            <leaseAnnouncement><sec>2</sec></leaseAnnouncement>
+          </discovery_config>
+        </builtin>
+      </rtps>
+    </participant>
+
+    <!-- Data topics (vehicle, instruments, measurements, truth, torques).
+         RELIABLE + KEEP_ALL: a closed loop that must lose nothing; a sample is dropped from
+         the writer only once every reader acknowledged it. The application's flow control
+         keeps at most 576 samples in flight, so 4096 is a wide margin (a writer's unacked
+         samples also include up to one heartbeat period of acknowledgements, see below).
+         Resource limits are bounded and preallocated: memory cannot grow during a run.
+         VOLATILE: no sample is written before every endpoint matched (start-up handshake).
+         SYNCHRONOUS publish mode: write() hands the sample to the transport in the calling
+         thread, no extra thread hop on the critical path.
+         max_blocking_time 5 s: write() blocks only if the history is full, i.e. a reader
+         stopped acknowledging; then it fails and the service stops with an error.
+         Data sharing OFF: with shared memory already used as transport, it would add a
+         /dev/shm segment per writer and block writers on slow readers' pools. -->
+    <data_writer profile_name="gyrocosim_data_writer">
+      <topic>
+        <historyQos><kind>KEEP_ALL</kind></historyQos>
+        <resourceLimitsQos>
+          <max_samples>4096</max_samples>
+          <max_instances>1</max_instances>
+          <max_samples_per_instance>4096</max_samples_per_instance>
+          <allocated_samples>4096</allocated_samples>
+        </resourceLimitsQos>
+      </topic>
+      <qos>
+        <reliability>
+          <kind>RELIABLE</kind>
+          <max_blocking_time><sec>5</sec></max_blocking_time>
+        </reliability>
+        <durability><kind>VOLATILE</kind></durability>
+        <publishMode><kind>SYNCHRONOUS</kind></publishMode>
+        <data_sharing><kind>OFF</kind></data_sharing>
+      </qos>
+      <times>
+        <!-- Acknowledgements free the writer's history: ask for them often (default 3 s). -->
+        <heartbeatPeriod><sec>0</sec><nanosec>50000000</nanosec></heartbeatPeriod>
+      </times>
+      <historyMemoryPolicy>PREALLOCATED</historyMemoryPolicy>
+    </data_writer>
+
+    <data_reader profile_name="gyrocosim_data_reader">
+      <topic>
+        <historyQos><kind>KEEP_ALL</kind></historyQos>
+        <resourceLimitsQos>
+          <max_samples>4096</max_samples>
+          <max_instances>1</max_instances>
+          <max_samples_per_instance>4096</max_samples_per_instance>
+          <allocated_samples>4096</allocated_samples>
+        </resourceLimitsQos>
+      </topic>
+      <qos>
+        <reliability><kind>RELIABLE</kind></reliability>
+        <durability><kind>VOLATILE</kind></durability>
+        <data_sharing><kind>OFF</kind></data_sharing>
+      </qos>
+      <historyMemoryPolicy>PREALLOCATED</historyMemoryPolicy>
+    </data_reader>
+
+    <!-- Status topic (start-up handshake, the logger's progress, end of run, faults).
+         RELIABLE + TRANSIENT_LOCAL + KEEP_LAST 1 per writer: each service's current state,
+         also delivered to a service that starts later. The readers keep the last 64 samples
+         of all writers together. Liveliness (AUTOMATIC) is set by the services from
+         cosim.liveliness_timeout. -->
+    <data_writer profile_name="gyrocosim_status_writer">
+      <topic>
+        <historyQos><kind>KEEP_LAST</kind><depth>1</depth></historyQos>
+      </topic>
+      <qos>
+        <reliability>
+          <kind>RELIABLE</kind>
+          <max_blocking_time><sec>1</sec></max_blocking_time>
+        </reliability>
+        <durability><kind>TRANSIENT_LOCAL</kind></durability>
+        <data_sharing><kind>OFF</kind></data_sharing>
+      </qos>
+      <times>
+        <heartbeatPeriod><sec>0</sec><nanosec>100000000</nanosec></heartbeatPeriod>
+      </times>
+    </data_writer>
+
+    <data_reader profile_name="gyrocosim_status_reader">
+      <topic>
+        <historyQos><kind>KEEP_LAST</kind><depth>64</depth></historyQos>
+      </topic>
+      <qos>
+        <reliability><kind>RELIABLE</kind></reliability>
+        <durability><kind>TRANSIENT_LOCAL</kind></durability>
+        <data_sharing><kind>OFF</kind></data_sharing>
+      </qos>
+    </data_reader>
+  </profiles>
+</dds>

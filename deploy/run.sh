@@ -1,0 +1,184 @@
+#!/usr/bin/env bash
+# The main job: the distributed co-simulation of one scenario, end to end.
+#   deploy/run.sh [SCENARIO.yaml] [--out DIR] [--domain N]
+# Installs what is missing (setup.sh), builds if needed, starts the four services as
+# separate processes through deploy/launch/<service>.sh, shows progress, waits, stops
+# everything if one fails (naming it), removes the run's Fast DDS shared-memory files and
+# prints the summary. Default scenario: deploy/scenarios/default.yaml; output:
+# runs/<name>-<UTC timestamp>/ (the service logs go to its logs/).
+# GYROCOSIM_BIN_DIR=dir uses the programs there and skips the build.
+set -euo pipefail
+
+here="$(cd "$(dirname "${BASH_SOURCE[0]}")" && pwd)"
+repo="$(cd "$here/.." && pwd)"
+source "$here/launch/shm.sh"
+services=(logger plant correction trajectory)
+
+die() { echo "run.sh: $*" >&2; exit 1; }
+usage() { echo "usage: deploy/run.sh [SCENARIO.yaml] [--out DIR] [--domain N]" >&2; exit 1; }
+
+scenario="" out="" domain=0
+while [ $# -gt 0 ]; do
+  case "$1" in
+    --out) [ $# -ge 2 ] || usage; out="$2"; shift 2 ;;
+    --domain) [ $# -ge 2 ] || usage; domain="$2"; shift 2 ;;
+    -h|--help) usage ;;
+    -*) echo "run.sh: unknown option $1" >&2; usage ;;
+    *) [ -z "$scenario" ] || die "more than one scenario: $scenario and $1"; scenario="$1"; shift ;;
+  esac
+done
+[[ "$domain" =~ ^[0-9]+$ ]] && [ "$domain" -le 232 ] || die "--domain $domain: expected an integer in [0, 232]"
+scenario="${scenario:-$repo/deploy/scenarios/default.yaml}"
+[ -r "$scenario" ] || die "scenario file $scenario not found"
+scenario="$(cd "$(dirname "$scenario")" && pwd)/$(basename "$scenario")"
+
+"$here/setup.sh"
+
+if [ -z "${GYROCOSIM_BIN_DIR:-}" ]; then
+  build="$repo/build"
+  echo "run.sh: building in $build (log: $build/run-build.log)"
+  mkdir -p "$build"
+  if ! { [ -f "$build/CMakeCache.txt" ] || cmake -S "$repo" -B "$build" -DCMAKE_BUILD_TYPE=Release; } \
+         > "$build/run-build.log" 2>&1 ||
+     ! cmake --build "$build" -j2 >> "$build/run-build.log" 2>&1; then
+    tail -n 30 "$build/run-build.log" >&2
+    die "the build failed (see $build/run-build.log)"
+  fi
+fi
+
+if [ -z "$out" ]; then
+  name="$(sed -n 's/^name:[[:space:]]*\([^[:space:]#]*\).*/\1/p' "$scenario" | head -n 1)"
+  name="${name:-$(basename "$scenario" .yaml)}"
+  out="$repo/runs/$name-$(date -u +%Y%m%dT%H%M%SZ)"
+fi
+mkdir -p "$out/logs"
+out="$(cd "$out" && pwd)"
+logs="$out/logs"
+run_id="$(od -An -N8 -tu8 /dev/urandom | tr -d ' ')"
+track="$logs/shm-files"
+: > "$track"
+
+declare -A pid code
+exited() { [ ! -e "/proc/$1" ] || [ "$(awk '{print $3}' "/proc/$1/stat" 2>/dev/null)" = Z ]; }
+alive() { local s; for s in "${services[@]}"; do [ -n "${pid[$s]:-}" ] && ! exited "${pid[$s]}" && echo "$s"; done; }
+
+# Stops what still runs: TERM, then KILL after a grace period.
+stop_all() {
+  local s t
+  for s in $(alive); do kill -TERM "${pid[$s]}" 2>/dev/null || true; done
+  for t in $(seq 50); do [ -z "$(alive)" ] && break; sleep 0.1; done
+  for s in $(alive); do echo "run.sh: $s does not stop: killing it" >&2; kill -KILL "${pid[$s]}" 2>/dev/null || true; done
+  for s in "${services[@]}"; do [ -n "${pid[$s]:-}" ] && wait "${pid[$s]}" 2>/dev/null || true; done
+}
+
+# Removes the run's shared-memory files that outlived it (after a crash); fails if any stays.
+clean_shm() {
+  local left
+  left="$(shm_leftovers "$track" "$domain")"
+  [ -z "$left" ] && return 0
+  echo "run.sh: removing $(wc -l <<< "$left") Fast DDS shared-memory file(s) left by this run" >&2
+  fastdds shm clean > /dev/null 2>&1 || true
+  left="$(shm_leftovers "$track" "$domain")"
+  [ -z "$left" ] || rm -f $left
+  left="$(shm_leftovers "$track" "$domain")"
+  [ -z "$left" ] || { echo "run.sh: could not remove: $left" >&2; return 1; }
+}
+
+on_signal() {
+  trap - INT TERM
+  echo >&2
+  echo "run.sh: interrupted: stopping the services" >&2
+  stop_all
+  clean_shm || true
+  echo "run.sh: run directory (interrupted): $out" >&2
+  exit 130
+}
+trap on_signal INT TERM
+
+echo "run.sh: scenario $scenario, domain $domain, run id $run_id"
+echo "run.sh: output $out"
+common=(--domain "$domain" --run-id "$run_id")
+for s in "${services[@]}"; do
+  extra=()
+  [ "$s" = logger ] && extra=(--out "$out" --progress)
+  "$here/launch/$s.sh" "$scenario" "${common[@]}" "${extra[@]}" > "$logs/$s.log" 2>&1 &
+  pid[$s]=$!
+done
+
+# Wait; show the logger's progress line; on the first failure stop the rest.
+failed=""
+show_progress=0
+[ -t 2 ] && show_progress=1
+tick=0
+while [ -n "$(alive)" ]; do
+  # Sample the shared-memory files the services use (they open them at start-up), often
+  # at first, then every few seconds: this loop must not steal CPU from the services.
+  if [ "$tick" -lt 10 ] || [ $((tick % 20)) -eq 0 ]; then
+    shm_track "$track" $(for s in $(alive); do echo "${pid[$s]}"; done)
+  fi
+  tick=$((tick + 1))
+  for s in "${services[@]}"; do
+    if [ -z "${code[$s]:-}" ] && exited "${pid[$s]}"; then
+      c=0
+      wait "${pid[$s]}" || c=$?
+      code[$s]=$c
+      [ "$c" -ne 0 ] && [ -z "$failed" ] && failed="$s"
+    fi
+  done
+  if [ -n "$failed" ]; then
+    # The others stop by themselves when they see the failure; give them a moment.
+    for t in $(seq 30); do [ -z "$(alive)" ] && break; sleep 0.1; done
+    stop_all
+    break
+  fi
+  if [ "$show_progress" = 1 ]; then
+    line="$(tail -c 200 "$logs/logger.log" 2>/dev/null | tr '\r' '\n' | grep '^t = ' | tail -n 1 || true)"
+    [ -n "$line" ] && printf '\r%s' "$line" >&2
+  fi
+  sleep 0.25
+done
+[ "$show_progress" = 1 ] && printf '\n' >&2
+for s in "${services[@]}"; do
+  if [ -z "${code[$s]:-}" ]; then c=0; wait "${pid[$s]}" 2>/dev/null || c=$?; code[$s]=$c; fi
+done
+trap - INT TERM
+
+shm_ok=1
+clean_shm || shm_ok=0
+
+status=0
+for s in "${services[@]}"; do
+  c="${code[$s]}"
+  [ "$c" -eq 0 ] && continue
+  status=1
+  case "$c" in
+    2) why="stopped because another service failed" ;;
+    130|143) why="interrupted" ;;
+    137) why="killed (SIGKILL)" ;;
+    *) why="failed" ;;
+  esac
+  echo "run.sh: service $s $why (exit $c); last lines of $logs/$s.log:" >&2
+  tail -n 5 "$logs/$s.log" | tr '\r' '\n' | grep -v '^t = ' | sed 's/^/    /' >&2 || true
+done
+if [ "$status" -ne 0 ]; then
+  first=""
+  for s in "${services[@]}"; do
+    c="${code[$s]}"
+    [ "$c" -ne 0 ] && [ "$c" -ne 2 ] && first="$first $s"
+  done
+  die "the run failed:${first:- $failed} (run directory: $out)"
+fi
+[ "$shm_ok" = 1 ] || die "shared-memory files of this run were left behind"
+
+python3 - "$out/summary.json" <<'PY'
+import json, sys
+s = json.load(open(sys.argv[1]))
+def num(v, fmt):
+    return "n/a" if v is None else format(v, fmt)
+print(f"run.sh: {s['scenario']}: {s['status']}, {s['steps']} steps, {s['simulated_s']:.1f} s simulated "
+      f"in {s['wall_s']:.2f} s wall (real-time factor {s['real_time_factor']:.1f})")
+print(f"  alpha: max |alpha| {num(s['max_abs_alpha_deg'], '.6g')} deg, final {num(s['final_alpha_deg'], '.6g')} deg, "
+      f"t(1/e) {num(s['t_1e_s'], '.1f')} s, 1% settling {num(s['t_1pct_settle_s'], '.1f')} s")
+print("  samples: " + ", ".join(f"{k} {v}" for k, v in sorted(s['samples_per_topic'].items())))
+PY
+echo "run.sh: run directory $out"

@@ -1,0 +1,130 @@
+#pragma once
+// Writer<Msg> and Reader<Msg>: RAII owners of one data writer / reader of a data topic,
+// registered with the Session so that start-up waits until they matched and the end of
+// run waits until the last samples were acknowledged. Declare them after the Session
+// (they are deleted first).
+#include <cmath>
+#include <cstdint>
+#include <string>
+
+#include <fastdds/dds/publisher/DataWriter.hpp>
+#include <fastdds/dds/subscriber/DataReader.hpp>
+#include <fastdds/dds/subscriber/SampleInfo.hpp>
+
+#include "gyrocosim/dds/error.hpp"
+#include "gyrocosim/dds/qos.hpp"
+#include "gyrocosim/dds/session.hpp"
+#include "gyrocosim/dds/topics.hpp"
+
+namespace gyrocosim::dds {
+
+// Non-template parts (endpoints.cpp).
+eprosima::fastdds::dds::DataWriter* create_data_writer(Session& session, const char* topic,
+                                                       eprosima::fastdds::dds::TypeSupport type);
+eprosima::fastdds::dds::DataReader* create_data_reader(Session& session, const char* topic,
+                                                       eprosima::fastdds::dds::TypeSupport type);
+void delete_data_writer(Session& session, eprosima::fastdds::dds::DataWriter* writer) noexcept;
+void delete_data_reader(Session& session, eprosima::fastdds::dds::DataReader* reader) noexcept;
+std::string writer_unmatched(eprosima::fastdds::dds::DataWriter* writer, const char* topic, int expected_readers);
+std::string reader_unmatched(eprosima::fastdds::dds::DataReader* reader, const char* topic);
+// Throw std::runtime_error naming topic, expected and received step/run, or the field.
+void check_header(const char* topic, std::uint64_t run_id, std::int64_t step, std::int64_t t_ns,
+                  const SessionConfig& config, std::int64_t expected_step);
+void check_fields(const char* topic, std::int64_t step, const Field* fields, std::size_t count, bool sending);
+
+template <class Msg>
+class Writer : public Endpoint {
+ public:
+  using Traits = TopicTraits<Msg>;
+
+  // `expected_readers`: how many readers start-up waits for (the protocol's consumers).
+  Writer(Session& session, int expected_readers)
+      : session_(session),
+        expected_readers_(expected_readers),
+        writer_(create_data_writer(session, Traits::name, eprosima::fastdds::dds::TypeSupport(
+                                                              new typename Traits::PubSubType()))) {
+    session_.add(this);
+  }
+  ~Writer() override {
+    session_.remove(this);
+    delete_data_writer(session_, writer_);
+  }
+  Writer(const Writer&) = delete;
+  Writer& operator=(const Writer&) = delete;
+
+  // Stamps run id, step and time, checks the values are finite, writes; throws on failure.
+  void write(Msg& sample, std::int64_t step) {
+    const SessionConfig& config = session_.config();
+    sample.run_id(config.run_id);
+    sample.step(step);
+    sample.t_ns(step * config.dt_ns);
+    const auto fields = Traits::fields(sample);
+    check_fields(Traits::name, step, fields.data(), fields.size(), true);
+    if (!writer_->write(&sample)) {
+      throw DdsError(std::string("writing step ") + std::to_string(step) + " on topic '" + Traits::name +
+                     "' failed: the history stayed full for max_blocking_time (a reader stopped acknowledging?)");
+    }
+  }
+
+  std::string unmatched() const override { return writer_unmatched(writer_, Traits::name, expected_readers_); }
+  void wait_acknowledged() override {
+    session_.wait_acknowledged(writer_, std::string("topic '") + Traits::name + "'");
+  }
+
+ private:
+  Session& session_;
+  int expected_readers_;
+  eprosima::fastdds::dds::DataWriter* writer_;
+};
+
+template <class Msg>
+class Reader : public Endpoint {
+ public:
+  using Traits = TopicTraits<Msg>;
+
+  explicit Reader(Session& session)
+      : session_(session),
+        reader_(create_data_reader(session, Traits::name, eprosima::fastdds::dds::TypeSupport(
+                                                              new typename Traits::PubSubType()))) {
+    session_.add(this);
+  }
+  ~Reader() override {
+    session_.remove(this);
+    delete_data_reader(session_, reader_);
+  }
+  Reader(const Reader&) = delete;
+  Reader& operator=(const Reader&) = delete;
+
+  // The lockstep wait: blocks until the sample of `step` arrived (it must be the next
+  // one of this topic), watching for faults and signals meanwhile.
+  Msg take(std::int64_t step) {
+    Msg sample;
+    eprosima::fastdds::dds::SampleInfo info;
+    for (;;) {
+      ReturnCode rc = reader_->take_next_sample(&sample, &info);
+      if (rc == ReturnCode::RETCODE_OK) {
+        if (!info.valid_data) continue;
+        check_header(Traits::name, sample.run_id(), sample.step(), sample.t_ns(), session_.config(), step);
+        const auto fields = Traits::fields(sample);
+        check_fields(Traits::name, step, fields.data(), fields.size(), false);
+        ++received_;
+        session_.note_received(Traits::producer, step);
+        return sample;
+      }
+      if (rc != ReturnCode::RETCODE_NO_DATA) check(rc, std::string("taking a sample of topic '") + Traits::name + "'");
+      session_.poll();
+      reader_->wait_for_unread_message(eprosima::fastrtps::Duration_t(
+          0, static_cast<std::uint32_t>(std::chrono::nanoseconds(kWaitSlice).count())));
+    }
+  }
+
+  std::int64_t received() const { return received_; }
+  std::string unmatched() const override { return reader_unmatched(reader_, Traits::name); }
+
+ private:
+  Session& session_;
+  eprosima::fastdds::dds::DataReader* reader_;
+  std::int64_t received_ = 0;
+};
+
+}  // namespace gyrocosim::dds

@@ -1,0 +1,52 @@
+#pragma once
+// RAII owner of a DomainParticipant, its one Publisher and one Subscriber, and its
+// topics. Writers and readers are owned by Writer<>/Reader<> (endpoints.hpp), which are
+// declared after the participant and so deleted before it; the destructor deletes what
+// is left (topics, publisher, subscriber) and then the participant, in that order.
+#include <map>
+#include <string>
+
+#include <fastdds/dds/domain/DomainParticipant.hpp>
+#include <fastdds/dds/publisher/Publisher.hpp>
+#include <fastdds/dds/subscriber/Subscriber.hpp>
+#include <fastdds/dds/topic/Topic.hpp>
+#include <fastdds/dds/topic/TypeSupport.hpp>
+
+namespace gyrocosim::dds {
+
+// The names of the profiles every service looks up in the XML file (deploy/profiles/).
+inline constexpr const char* kParticipantProfile = "gyrocosim_participant";
+inline constexpr const char* kDataWriterProfile = "gyrocosim_data_writer";
+inline constexpr const char* kDataReaderProfile = "gyrocosim_data_reader";
+inline constexpr const char* kStatusWriterProfile = "gyrocosim_status_writer";
+inline constexpr const char* kStatusReaderProfile = "gyrocosim_status_reader";
+
+// Loads `profile_file` (if not empty) into the participant factory and checks that the
+// participant profile exists; otherwise the profiles must come from the file named by
+// FASTRTPS_DEFAULT_PROFILES_FILE (set by deploy/launch/*.sh). Throws DdsError.
+void load_profiles(const std::string& profile_file);
+
+class Participant {
+ public:
+  Participant(int domain, const std::string& name);
+  ~Participant();
+  Participant(const Participant&) = delete;
+  Participant& operator=(const Participant&) = delete;
+
+  eprosima::fastdds::dds::DomainParticipant* get() const { return participant_; }
+  eprosima::fastdds::dds::Publisher* publisher() const { return publisher_; }
+  eprosima::fastdds::dds::Subscriber* subscriber() const { return subscriber_; }
+  int domain() const { return domain_; }
+
+  // The topic of that name, created (and its type registered) on first use.
+  eprosima::fastdds::dds::Topic* topic(const std::string& name, eprosima::fastdds::dds::TypeSupport type);
+
+ private:
+  int domain_ = 0;
+  eprosima::fastdds::dds::DomainParticipant* participant_ = nullptr;
+  eprosima::fastdds::dds::Publisher* publisher_ = nullptr;
+  eprosima::fastdds::dds::Subscriber* subscriber_ = nullptr;
+  std::map<std::string, eprosima::fastdds::dds::Topic*> topics_;
+};
+
+}  // namespace gyrocosim::dds

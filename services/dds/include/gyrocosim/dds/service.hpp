@@ -1,0 +1,61 @@
+#pragma once
+// What every service's main() shares: the command line, loading the scenario, the
+// session, and turning every way out into a message and an exit code:
+//   0 the run finished; 1 this service failed (usage, configuration, start-up, DDS,
+//   physics, bad sample); 2 it stopped because another service failed or was lost;
+//   128 + signal when interrupted by SIGINT/SIGTERM.
+#include <cstdint>
+#include <functional>
+#include <optional>
+#include <string>
+
+#include "gyrocosim/config/scenario.hpp"
+#include "gyrocosim/dds/session.hpp"
+
+namespace gyrocosim::dds {
+
+inline constexpr int kExitFailed = 1;
+inline constexpr int kExitPeerFailed = 2;
+
+struct Options {
+  std::string scenario_path;
+  int domain = 0;
+  std::optional<std::uint64_t> run_id;   // default: derived from the scenario hash
+  std::optional<double> peer_timeout;    // default: cosim.peer_timeout
+  std::string profile;                   // default: FASTRTPS_DEFAULT_PROFILES_FILE
+  std::string out_dir;                   // logger only
+  bool progress = false;                 // logger only
+};
+
+// Throws std::invalid_argument naming the bad option or value.
+Options parse_options(int argc, char** argv, bool logger);
+std::string usage(const std::string& program, bool logger);
+
+// Sections every service needs (one set for all, so that all four accept the same files).
+inline constexpr unsigned kRunSections =
+    config::kGyrosphere | config::kCorrection | config::kVehicle | config::kCosim;
+
+struct ServiceContext {
+  const config::Scenario& scenario;
+  const Options& options;
+  Session& session;
+};
+
+using ServiceBody = std::function<void(ServiceContext&)>;
+
+// Parses, loads, creates the session, runs `body` (which calls session.start(), its step
+// loop and session.finish()); reports any error on stderr and to the peers.
+int service_main(int argc, char** argv, msg::Role role, const char* program, const ServiceBody& body);
+
+// cosim.pace: keeps simulated time <= factor * wall time since the start (fast: never waits).
+class Pacer {
+ public:
+  Pacer(const config::Pace& pace, Session& session) : pace_(pace), session_(session) {}
+  void wait_for_step(std::int64_t step);
+
+ private:
+  config::Pace pace_;
+  Session& session_;
+};
+
+}  // namespace gyrocosim::dds

@@ -1,0 +1,158 @@
+#pragma once
+// The co-simulation protocol around the data topics, on the status topic
+// ("gyrocosim/status": reliable, TRANSIENT_LOCAL, one sample per service kept):
+//
+// start-up  every service creates all its endpoints, announces STARTING, and announces
+//           READY once each of its writers has matched the readers it expects and each
+//           of its readers has matched its one writer. It starts when all four roles are
+//           READY with the same protocol version, run id and scenario hash, or fails
+//           after cosim.peer_timeout naming the services it did not see.
+// each step see services/*/main.cpp: every sample carries run id and step, and a service
+//           takes step k of a topic only after step k-1 (a gap, a repeat, another run or
+//           a non-finite value is an error naming topic, step and field). The logger
+//           announces RUNNING with its last written step every kProgressInterval steps;
+//           the plant stays at most kPlantLead steps and the trajectory at most
+//           kTrajectoryLead steps ahead of it, so no history can grow without bound.
+// end       every writing service waits until its last samples are acknowledged,
+//           announces DONE and waits for the logger's FINISHED (files closed, summary
+//           written); then everyone exits 0.
+// faults    a service that fails announces FAILED with the reason; a peer whose status
+//           writer loses liveliness (cosim.liveliness_timeout) or leaves before FINISHED
+//           is lost. Either stops every other service (PeerError).
+#include <atomic>
+#include <chrono>
+#include <cstdint>
+#include <memory>
+#include <mutex>
+#include <string>
+#include <vector>
+
+#include <fastdds/dds/publisher/DataWriter.hpp>
+#include <fastdds/dds/subscriber/DataReader.hpp>
+#include <fastdds/dds/subscriber/DataReaderListener.hpp>
+
+#include "gyrocosim/dds/participant.hpp"
+#include "gyrocosim/dds/topics.hpp"
+
+namespace gyrocosim::dds {
+
+inline constexpr std::uint32_t kProtocolVersion = 1;
+inline constexpr const char* kStatusTopic = "gyrocosim/status";
+inline constexpr std::int64_t kProgressInterval = 32;
+inline constexpr std::int64_t kPlantLead = 256;
+inline constexpr std::int64_t kTrajectoryLead = 512;
+// Samples every data history must be able to hold (the largest lead plus one report).
+inline constexpr std::int32_t kMinHistoryDepth = static_cast<std::int32_t>(kTrajectoryLead + 2 * kProgressInterval);
+// How long a wait sleeps before it looks again at faults and signals.
+inline constexpr std::chrono::milliseconds kWaitSlice{50};
+
+struct SessionConfig {
+  msg::Role role = msg::ROLE_TRAJECTORY;
+  std::string program;  // gyro-plant, ...
+  int domain = 0;
+  std::uint64_t run_id = 0;
+  std::uint64_t scenario_hash = 0;
+  std::int64_t steps = 0;  // the last step N
+  std::int64_t dt_ns = 0;
+  double peer_timeout = 30.0;        // [s]
+  double liveliness_timeout = 5.0;   // [s]
+};
+
+class Session;
+
+// A data writer or reader that start-up waits for and end of run drains.
+class Endpoint {
+ public:
+  virtual ~Endpoint() = default;
+  // Empty when matched as expected; else what is missing. Throws on a duplicate writer.
+  virtual std::string unmatched() const = 0;
+  // Writers: block until every matched reader acknowledged every sample.
+  virtual void wait_acknowledged() {}
+};
+
+// The signal (SIGINT/SIGTERM) received, 0 if none; set by the handler of install_signal_handlers().
+void install_signal_handlers();
+int pending_signal();
+
+std::uint64_t fnv1a64(const std::string& text);
+
+class Session {
+ public:
+  explicit Session(const SessionConfig& config);
+  ~Session();
+  Session(const Session&) = delete;
+  Session& operator=(const Session&) = delete;
+
+  Participant& participant() { return *participant_; }
+  const SessionConfig& config() const { return config_; }
+  const std::string& instance() const { return instance_; }
+
+  void add(Endpoint* endpoint);
+  void remove(Endpoint* endpoint);
+
+  // The start-up handshake. Throws DdsError (timeout, naming the missing services),
+  // PeerError (a peer failed) or Interrupted.
+  void start();
+  std::chrono::steady_clock::time_point started_at() const { return started_at_; }
+
+  // Reads the status topic; throws PeerError if a peer failed or was lost, Interrupted
+  // on a signal, std::runtime_error on a sample from another run or protocol version.
+  void poll();
+  // Sleeps at most one slice on the status topic, then poll().
+  void idle();
+
+  // Flow control: blocks until the logger has written every topic up to `step`.
+  void wait_for_logger(std::int64_t step);
+  std::int64_t logger_step() const { return logger_step_; }
+  // Data readers record what they received, to name the last step of a lost peer.
+  void note_received(msg::Role from, std::int64_t step) { last_step_from_[from] = step; }
+  // The last step this service completed, reported with a failure.
+  void step_done(std::int64_t step) { last_done_ = step; }
+  std::int64_t last_done() const { return last_done_; }
+
+  void announce(msg::State state, std::int64_t step, const std::string& message = {});
+  // Best effort (never throws): FAILED with the reason and last_done(), given a moment
+  // to be delivered.
+  void announce_failure(const std::string& message) noexcept;
+
+  // End of run for a service that writes data: acknowledgements, DONE, wait for FINISHED.
+  void finish(std::int64_t last_step);
+  // The logger: FINISHED, and wait until the peers acknowledged it.
+  void announce_finished(std::int64_t last_step);
+
+  // Throws DdsError after the writer's last samples were not acknowledged in time.
+  void wait_acknowledged(eprosima::fastdds::dds::DataWriter* writer, const std::string& what);
+
+ private:
+  struct Peer {
+    std::string instance;
+    msg::Role role = msg::ROLE_TRAJECTORY;
+    msg::State state = msg::STATE_STARTING;
+    std::int64_t step = -1;
+    eprosima::fastrtps::rtps::InstanceHandle_t handle;
+  };
+  class StatusListener;
+
+  void take_status();
+  void check_lost();
+  bool all_ready() const;
+  std::string startup_report(double waited_s) const;
+  std::string own_unmatched() const;
+  const Peer* find_peer(msg::Role role) const;
+
+  SessionConfig config_;
+  std::string instance_;
+  std::unique_ptr<Participant> participant_;
+  std::unique_ptr<StatusListener> listener_;
+  eprosima::fastdds::dds::DataWriter* status_writer_ = nullptr;
+  eprosima::fastdds::dds::DataReader* status_reader_ = nullptr;
+  std::vector<Endpoint*> endpoints_;
+  std::vector<Peer> peers_;
+  std::int64_t logger_step_ = -1;
+  std::int64_t last_done_ = -1;
+  std::int64_t last_step_from_[4] = {-1, -1, -1, -1};
+  bool finished_ = false;  // the logger announced FINISHED: losing peers is normal now
+  std::chrono::steady_clock::time_point started_at_;
+};
+
+}  // namespace gyrocosim::dds

@@ -1,0 +1,91 @@
+#pragma once
+// The five data topics: their names, who writes them, the fields checked on receipt, and
+// the conversions between the generated IDL classes and the model's value types.
+#include <array>
+#include <cstdint>
+#include <utility>
+
+#include "gyrocosim_topics.h"
+#include "gyrocosim_topicsPubSubTypes.h"
+#include "gyrocosim/model/types.hpp"
+
+namespace gyrocosim::dds {
+
+using Field = std::pair<const char*, double>;
+
+template <class Msg>
+struct TopicTraits;
+
+template <>
+struct TopicTraits<msg::Vehicle> {
+  using PubSubType = msg::VehiclePubSubType;
+  static constexpr const char* name = "gyrocosim/vehicle";
+  static constexpr const char* label = "vehicle";
+  static constexpr msg::Role producer = msg::ROLE_TRAJECTORY;
+  static std::array<Field, 6> fields(const msg::Vehicle& m) {
+    return {{{"lat", m.lat()}, {"lon", m.lon()}, {"vn", m.vn()}, {"ve", m.ve()},
+             {"course", m.course()}, {"speed", m.speed()}}};
+  }
+};
+
+template <>
+struct TopicTraits<msg::Instruments> {
+  using PubSubType = msg::InstrumentsPubSubType;
+  static constexpr const char* name = "gyrocosim/instruments";
+  static constexpr const char* label = "instruments";
+  static constexpr msg::Role producer = msg::ROLE_TRAJECTORY;
+  static std::array<Field, 2> fields(const msg::Instruments& m) {
+    return {{{"speed", m.speed()}, {"lat", m.lat()}}};
+  }
+};
+
+template <>
+struct TopicTraits<msg::Measurement> {
+  using PubSubType = msg::MeasurementPubSubType;
+  static constexpr const char* name = "gyrocosim/measurements";
+  static constexpr const char* label = "measurements";
+  static constexpr msg::Role producer = msg::ROLE_PLANT;
+  static std::array<Field, 3> fields(const msg::Measurement& m) {
+    return {{{"beta", m.beta()}, {"gamma", m.gamma()}, {"psi_plus_alpha", m.psi_plus_alpha()}}};
+  }
+};
+
+template <>
+struct TopicTraits<msg::Truth> {
+  using PubSubType = msg::TruthPubSubType;
+  static constexpr const char* name = "gyrocosim/truth";
+  static constexpr const char* label = "truth";
+  static constexpr msg::Role producer = msg::ROLE_PLANT;
+  static std::array<Field, 4> fields(const msg::Truth& m) {
+    return {{{"alpha", m.alpha()}, {"beta", m.beta()}, {"gamma", m.gamma()}, {"delta", m.delta()}}};
+  }
+};
+
+template <>
+struct TopicTraits<msg::Torques> {
+  using PubSubType = msg::TorquesPubSubType;
+  static constexpr const char* name = "gyrocosim/torques";
+  static constexpr const char* label = "torques";
+  static constexpr msg::Role producer = msg::ROLE_CORRECTION;
+  static std::array<Field, 4> fields(const msg::Torques& m) {
+    return {{{"m_zeta", m.m_zeta()}, {"m_xstar", m.m_xstar()}, {"m_z", m.m_z()}, {"m_y1", m.m_y1()}}};
+  }
+};
+
+// Model value -> sample (the header fields run_id, step, t_ns are set by Writer::write).
+msg::Vehicle to_msg(const model::VehicleState& v);
+msg::Instruments to_msg(const model::Instruments& i);
+msg::Measurement to_msg(const model::Measurement& m);
+msg::Truth to_msg(const model::GyroAngles& x);
+msg::Torques to_msg(const model::Torques& t);
+
+model::VehicleState from_msg(const msg::Vehicle& m);
+model::Instruments from_msg(const msg::Instruments& m);
+model::Measurement from_msg(const msg::Measurement& m);
+model::GyroAngles from_msg(const msg::Truth& m);
+model::Torques from_msg(const msg::Torques& m);
+
+const char* role_name(msg::Role role);
+const char* state_name(msg::State state);
+
+}  // namespace gyrocosim::dds

@@ -1,0 +1,101 @@
+#include "gyrocosim/dds/endpoints.hpp"
+
+#include <iostream>
+#include <sstream>
+
+namespace gyrocosim::dds {
+
+namespace fdds = eprosima::fastdds::dds;
+
+fdds::DataWriter* create_data_writer(Session& session, const char* topic, fdds::TypeSupport type) {
+  Participant& participant = session.participant();
+  fdds::Topic* t = participant.topic(topic, type);
+  fdds::DataWriterQos qos = data_writer_qos(participant, topic);
+  return check_created(participant.publisher()->create_datawriter(t, qos, nullptr),
+                       std::string("the writer of topic '") + topic + "'");
+}
+
+fdds::DataReader* create_data_reader(Session& session, const char* topic, fdds::TypeSupport type) {
+  Participant& participant = session.participant();
+  fdds::Topic* t = participant.topic(topic, type);
+  fdds::DataReaderQos qos = data_reader_qos(participant, topic);
+  return check_created(participant.subscriber()->create_datareader(t, qos, nullptr),
+                       std::string("the reader of topic '") + topic + "'");
+}
+
+void delete_data_writer(Session& session, fdds::DataWriter* writer) noexcept {
+  ReturnCode rc = session.participant().publisher()->delete_datawriter(writer);
+  if (rc != ReturnCode::RETCODE_OK) std::cerr << "warning: deleting a data writer: " << return_code_name(rc) << "\n";
+}
+
+void delete_data_reader(Session& session, fdds::DataReader* reader) noexcept {
+  ReturnCode rc = session.participant().subscriber()->delete_datareader(reader);
+  if (rc != ReturnCode::RETCODE_OK) std::cerr << "warning: deleting a data reader: " << return_code_name(rc) << "\n";
+}
+
+std::string writer_unmatched(fdds::DataWriter* writer, const char* topic, int expected_readers) {
+  fdds::PublicationMatchedStatus matched;
+  check(writer->get_publication_matched_status(matched), std::string("reading the match status of '") + topic + "'");
+  if (matched.current_count >= expected_readers) return {};
+  std::ostringstream text;
+  text << "writer '" << topic << "' matched " << matched.current_count << " of " << expected_readers << " readers";
+  fdds::OfferedIncompatibleQosStatus incompatible;
+  if (writer->get_offered_incompatible_qos_status(incompatible) == ReturnCode::RETCODE_OK &&
+      incompatible.total_count > 0) {
+    text << " (a reader with incompatible QoS was refused, policy id " << incompatible.last_policy_id << ")";
+  }
+  return text.str();
+}
+
+std::string reader_unmatched(fdds::DataReader* reader, const char* topic) {
+  fdds::SubscriptionMatchedStatus matched;
+  check(reader->get_subscription_matched_status(matched), std::string("reading the match status of '") + topic + "'");
+  if (matched.current_count > 1) {
+    throw std::runtime_error(std::string("topic '") + topic + "' has " + std::to_string(matched.current_count) +
+                             " writers: a second instance of its service is running on this domain");
+  }
+  if (matched.current_count == 1) return {};
+  std::ostringstream text;
+  text << "reader '" << topic << "' has no writer";
+  fdds::RequestedIncompatibleQosStatus incompatible;
+  if (reader->get_requested_incompatible_qos_status(incompatible) == ReturnCode::RETCODE_OK &&
+      incompatible.total_count > 0) {
+    text << " (a writer with incompatible QoS was refused, policy id " << incompatible.last_policy_id << ")";
+  }
+  return text.str();
+}
+
+void check_header(const char* topic, std::uint64_t run_id, std::int64_t step, std::int64_t t_ns,
+                  const SessionConfig& config, std::int64_t expected_step) {
+  if (run_id != config.run_id) {
+    std::ostringstream text;
+    text << "topic '" << topic << "': refused a sample of run 0x" << std::hex << run_id << " (this run is 0x"
+         << config.run_id << std::dec << "): another co-simulation publishes on domain " << config.domain;
+    throw std::runtime_error(text.str());
+  }
+  if (step != expected_step) {
+    std::ostringstream text;
+    text << "topic '" << topic << "': expected step " << expected_step << ", received step " << step
+         << (step > expected_step ? " (steps went missing)" : " (a step went back or came twice)");
+    throw std::runtime_error(text.str());
+  }
+  if (t_ns != step * config.dt_ns) {
+    std::ostringstream text;
+    text << "topic '" << topic << "', step " << step << ": t_ns = " << t_ns << " but step * dt_ns = "
+         << step * config.dt_ns << " (the services disagree on cosim.dt)";
+    throw std::runtime_error(text.str());
+  }
+}
+
+void check_fields(const char* topic, std::int64_t step, const Field* fields, std::size_t count, bool sending) {
+  for (std::size_t i = 0; i < count; ++i) {
+    if (!std::isfinite(fields[i].second)) {
+      std::ostringstream text;
+      text << "topic '" << topic << "', step " << step << ": field '" << fields[i].first << "' is "
+           << fields[i].second << (sending ? " (refused to publish it)" : " (received)");
+      throw std::runtime_error(text.str());
+    }
+  }
+}
+
+}  // namespace gyrocosim::dds

@@ -1,0 +1,76 @@
+#include "gyrocosim/dds/participant.hpp"
+
+#include <cstdlib>
+#include <iostream>
+
+#include <fastdds/dds/domain/DomainParticipantFactory.hpp>
+
+#include "gyrocosim/dds/error.hpp"
+
+namespace gyrocosim::dds {
+
+namespace fdds = eprosima::fastdds::dds;
+
+void load_profiles(const std::string& profile_file) {
+  auto* factory = fdds::DomainParticipantFactory::get_instance();
+  // The file named by FASTRTPS_DEFAULT_PROFILES_FILE (or DEFAULT_FASTRTPS_PROFILES.xml in
+  // the current directory) is only read on demand: read it now, before looking up profiles.
+  check(factory->load_profiles(), "loading the default Fast DDS profiles");
+  if (!profile_file.empty()) {
+    check(factory->load_XML_profiles_file(profile_file),
+          "loading the Fast DDS profile file '" + profile_file + "'");
+  }
+  fdds::DomainParticipantQos qos;
+  if (factory->get_participant_qos_from_profile(kParticipantProfile, qos) != ReturnCode::RETCODE_OK) {
+    const char* env = std::getenv("FASTRTPS_DEFAULT_PROFILES_FILE");
+    std::string from = !profile_file.empty() ? "'" + profile_file + "'"
+                       : env != nullptr     ? "'" + std::string(env) + "' (FASTRTPS_DEFAULT_PROFILES_FILE)"
+                                            : "no file (FASTRTPS_DEFAULT_PROFILES_FILE is not set)";
+    throw DdsError(std::string("Fast DDS participant profile '") + kParticipantProfile + "' not found in " +
+                   from + ": pass --profile deploy/profiles/local.xml or start the service through "
+                   "deploy/launch/<service>.sh");
+  }
+}
+
+Participant::Participant(int domain, const std::string& name) : domain_(domain) {
+  auto* factory = fdds::DomainParticipantFactory::get_instance();
+  fdds::DomainParticipantQos qos;
+  check(factory->get_participant_qos_from_profile(kParticipantProfile, qos),
+        std::string("reading the participant profile '") + kParticipantProfile + "'");
+  qos.name(name);
+  participant_ = check_created(factory->create_participant(static_cast<fdds::DomainId_t>(domain), qos),
+                               "the DDS participant on domain " + std::to_string(domain));
+  try {
+    publisher_ = check_created(participant_->create_publisher(fdds::PUBLISHER_QOS_DEFAULT), "the publisher");
+    subscriber_ = check_created(participant_->create_subscriber(fdds::SUBSCRIBER_QOS_DEFAULT), "the subscriber");
+  } catch (...) {
+    participant_->delete_contained_entities();
+    factory->delete_participant(participant_);
+    throw;
+  }
+}
+
+Participant::~Participant() {
+  // A destructor cannot throw: a failure to clean up is reported, not hidden.
+  auto report = [](const ReturnCode& rc, const char* what) {
+    if (rc != ReturnCode::RETCODE_OK) std::cerr << "warning: " << what << ": " << return_code_name(rc) << "\n";
+  };
+  if (publisher_ != nullptr) report(participant_->delete_publisher(publisher_), "deleting the publisher");
+  if (subscriber_ != nullptr) report(participant_->delete_subscriber(subscriber_), "deleting the subscriber");
+  for (auto& [name, topic] : topics_) report(participant_->delete_topic(topic), "deleting a topic");
+  report(participant_->delete_contained_entities(), "deleting the participant's remaining entities");
+  report(fdds::DomainParticipantFactory::get_instance()->delete_participant(participant_),
+         "deleting the participant");
+}
+
+fdds::Topic* Participant::topic(const std::string& name, fdds::TypeSupport type) {
+  auto found = topics_.find(name);
+  if (found != topics_.end()) return found->second;
+  check(type.register_type(participant_), "registering type '" + type.get_type_name() + "'");
+  fdds::Topic* topic = check_created(
+      participant_->create_topic(name, type.get_type_name(), fdds::TOPIC_QOS_DEFAULT), "topic '" + name + "'");
+  topics_.emplace(name, topic);
+  return topic;
+}
+
+}  // namespace gyrocosim::dds

@@ -1,0 +1,176 @@
+#include "gyrocosim/dds/service.hpp"
+
+#include <chrono>
+#include <cmath>
+#include <cstdlib>
+#include <iostream>
+#include <stdexcept>
+#include <thread>
+
+#include "gyrocosim/config/error.hpp"
+#include "gyrocosim/dds/error.hpp"
+#include "gyrocosim/dds/participant.hpp"
+#include "gyrocosim/model/time.hpp"
+
+namespace gyrocosim::dds {
+
+namespace {
+
+std::string value_of(int argc, char** argv, int& i) {
+  if (i + 1 >= argc) throw std::invalid_argument(std::string(argv[i]) + " needs a value");
+  return argv[++i];
+}
+
+long long parse_integer(const std::string& option, const std::string& text, long long lo, long long hi) {
+  std::size_t used = 0;
+  long long value = 0;
+  try {
+    value = std::stoll(text, &used, 0);
+  } catch (const std::exception&) {
+    used = 0;
+  }
+  if (used != text.size() || text.empty() || value < lo || value > hi) {
+    throw std::invalid_argument(option + " " + text + ": expected an integer in [" + std::to_string(lo) + ", " +
+                                std::to_string(hi) + "]");
+  }
+  return value;
+}
+
+std::uint64_t parse_run_id(const std::string& text) {
+  std::size_t used = 0;
+  unsigned long long value = 0;
+  try {
+    if (!text.empty() && text[0] != '-') value = std::stoull(text, &used, 0);
+  } catch (const std::exception&) {
+    used = 0;
+  }
+  if (used != text.size() || text.empty()) {
+    throw std::invalid_argument("--run-id " + text + ": expected an unsigned 64-bit integer (decimal or 0x hex)");
+  }
+  return value;
+}
+
+double parse_seconds(const std::string& option, const std::string& text) {
+  std::size_t used = 0;
+  double value = 0.0;
+  try {
+    value = std::stod(text, &used);
+  } catch (const std::exception&) {
+    used = 0;
+  }
+  if (used != text.size() || text.empty() || !std::isfinite(value) || value <= 0.0) {
+    throw std::invalid_argument(option + " " + text + ": expected a positive number of seconds");
+  }
+  return value;
+}
+
+}  // namespace
+
+std::string usage(const std::string& program, bool logger) {
+  std::string text = "usage: " + program + " SCENARIO.yaml [--domain N] [--run-id ID] [--peer-timeout S]"
+                     " [--profile FILE]";
+  if (logger) text += " --out DIR [--progress]";
+  return text;
+}
+
+Options parse_options(int argc, char** argv, bool logger) {
+  Options options;
+  for (int i = 1; i < argc; ++i) {
+    const std::string arg = argv[i];
+    if (arg == "--domain") {
+      options.domain = static_cast<int>(parse_integer(arg, value_of(argc, argv, i), 0, 232));
+    } else if (arg == "--run-id") {
+      options.run_id = parse_run_id(value_of(argc, argv, i));
+    } else if (arg == "--peer-timeout") {
+      options.peer_timeout = parse_seconds(arg, value_of(argc, argv, i));
+    } else if (arg == "--profile") {
+      options.profile = value_of(argc, argv, i);
+    } else if (logger && arg == "--out") {
+      options.out_dir = value_of(argc, argv, i);
+    } else if (logger && arg == "--progress") {
+      options.progress = true;
+    } else if (!arg.empty() && arg[0] == '-') {
+      throw std::invalid_argument("unknown option " + arg);
+    } else if (options.scenario_path.empty()) {
+      options.scenario_path = arg;
+    } else {
+      throw std::invalid_argument("more than one scenario file: " + options.scenario_path + " and " + arg);
+    }
+  }
+  if (options.scenario_path.empty()) throw std::invalid_argument("no scenario file given");
+  if (logger && options.out_dir.empty()) throw std::invalid_argument("--out DIR is required");
+  return options;
+}
+
+int service_main(int argc, char** argv, msg::Role role, const char* program, const ServiceBody& body) {
+  const bool logger = role == msg::ROLE_LOGGER;
+  Options options;
+  try {
+    options = parse_options(argc, argv, logger);
+  } catch (const std::invalid_argument& e) {
+    std::cerr << program << ": " << e.what() << "\n" << usage(program, logger) << "\n";
+    return kExitFailed;
+  }
+  config::Scenario scenario;
+  try {
+    scenario = config::load_scenario(options.scenario_path, kRunSections);
+  } catch (const config::ConfigError& e) {
+    std::cerr << program << ": " << e.what() << "\n";
+    return kExitFailed;
+  }
+  install_signal_handlers();
+
+  SessionConfig config;
+  config.role = role;
+  config.program = program;
+  config.domain = options.domain;
+  config.scenario_hash = fnv1a64(scenario.yaml_text);
+  config.run_id = options.run_id.value_or(config.scenario_hash);
+  config.steps = scenario.cosim.steps;
+  config.dt_ns = scenario.cosim.dt_ns;
+  config.peer_timeout = options.peer_timeout.value_or(scenario.cosim.peer_timeout);
+  config.liveliness_timeout = scenario.cosim.liveliness_timeout;
+
+  std::unique_ptr<Session> session;
+  try {
+    load_profiles(options.profile);
+    session = std::make_unique<Session>(config);
+  } catch (const std::exception& e) {
+    std::cerr << program << ": " << e.what() << "\n";
+    return kExitFailed;
+  }
+
+  int code = 0;
+  std::string error;
+  try {
+    ServiceContext context{scenario, options, *session};
+    body(context);
+    return 0;
+  } catch (const Interrupted& e) {
+    code = 128 + e.signal_number();
+    error = e.what();
+  } catch (const PeerError& e) {
+    code = kExitPeerFailed;
+    error = std::string("stopped: ") + e.what();
+  } catch (const std::exception& e) {
+    code = kExitFailed;
+    error = e.what();
+  }
+  std::cerr << program << ": " << error << "\n";
+  session->announce_failure(std::string(program) + ": " + error);
+  return code;
+}
+
+void Pacer::wait_for_step(std::int64_t step) {
+  if (pace_.kind == config::PaceKind::fast) return;
+  const double factor = pace_.kind == config::PaceKind::realtime ? 1.0 : pace_.factor;
+  const double t = model::step_time_s(step, session_.config().dt_ns);
+  const auto target = session_.started_at() + std::chrono::duration_cast<std::chrono::steady_clock::duration>(
+                                                  std::chrono::duration<double>(t / factor));
+  while (std::chrono::steady_clock::now() < target) {
+    std::this_thread::sleep_until(std::min(target, std::chrono::steady_clock::now() + kWaitSlice));
+    session_.poll();
+  }
+}
+
+}  // namespace gyrocosim::dds
