@@ -35,3 +35,9 @@ add_subdirectory(common)
 add_subdirectory(idl)
 add_subdirectory(services)
 add_subdirectory(tests)
+
+# The example correction-law plugin (a user's law, built against plugin_abi.h alone).
+add_subdirectory(deploy/plugins/example-law)
+
+# The one header a plugin author needs.
+install(FILES common/laws/include/gyrocosim/laws/plugin_abi.h DESTINATION include/gyrocosim/laws)

@@ -94,10 +94,10 @@ GyroRates two_rotor_rates(const GyroParams& gyro, const EarthParams& earth, cons
   // [H* sin beta]' = M_z sin beta + H* cos beta beta' in the first equation.
   r.beta = (m.m_zeta - m.m_z * sb - h_star * (u.u1 * ca * cb + u.u2 * sa * cb)) / (h_star * cb);
   // Second equation divided by H* cos beta.
-  r.alpha = (m.m_xstar / h_star + u.u1 * sa * sb + u.u2 * ca * sb - u.u3 * cb) / cb;
+  r.alpha = (m.m_xstar / h_star - u.u1 * sa * sb + u.u2 * ca * sb - u.u3 * cb) / cb;
   // Fourth equation divided by Xi*.
   r.gamma = (gyro.kappa * std::sin(x.delta) * std::cos(x.delta) - m.m_y1) / xi_star -
-            r.alpha * sb + u.u1 * sa * cb - u.u2 * ca * cb - u.u3 * sb;
+            r.alpha * sb + u.u1 * sa * cb + u.u2 * ca * cb - u.u3 * sb;
   require_finite_rates(r);
   return r;
 }
