@@ -58,17 +58,27 @@ run_id="$(od -An -N8 -tu8 /dev/urandom | tr -d ' ')"
 track="$logs/shm-files"
 : > "$track"
 
-declare -A pid code
+# Indexed by the position of the service in $services.
+pids=()
+codes=()
 exited() { [ ! -e "/proc/$1" ] || [ "$(awk '{print $3}' "/proc/$1/stat" 2>/dev/null)" = Z ]; }
-alive() { local s; for s in "${services[@]}"; do [ -n "${pid[$s]:-}" ] && ! exited "${pid[$s]}" && echo "$s"; done; }
+# The indices of the services still running.
+alive() {
+  local i
+  for i in "${!pids[@]}"; do exited "${pids[$i]}" || echo "$i"; done
+  return 0
+}
 
 # Stops what still runs: TERM, then KILL after a grace period.
 stop_all() {
-  local s t
-  for s in $(alive); do kill -TERM "${pid[$s]}" 2>/dev/null || true; done
+  local i t
+  for i in $(alive); do kill -TERM "${pids[$i]}" 2>/dev/null || true; done
   for t in $(seq 50); do [ -z "$(alive)" ] && break; sleep 0.1; done
-  for s in $(alive); do echo "run.sh: $s does not stop: killing it" >&2; kill -KILL "${pid[$s]}" 2>/dev/null || true; done
-  for s in "${services[@]}"; do [ -n "${pid[$s]:-}" ] && wait "${pid[$s]}" 2>/dev/null || true; done
+  for i in $(alive); do
+    echo "run.sh: ${services[$i]} does not stop: killing it" >&2
+    kill -KILL "${pids[$i]}" 2>/dev/null || true
+  done
+  for i in "${!pids[@]}"; do wait "${pids[$i]}" 2>/dev/null || true; done
 }
 
 # Removes the run's shared-memory files that outlived it (after a crash); fails if any stays.
@@ -98,11 +108,12 @@ trap on_signal INT TERM
 echo "run.sh: scenario $scenario, domain $domain, run id $run_id"
 echo "run.sh: output $out"
 common=(--domain "$domain" --run-id "$run_id")
-for s in "${services[@]}"; do
+for i in "${!services[@]}"; do
+  s="${services[$i]}"
   extra=()
   [ "$s" = logger ] && extra=(--out "$out" --progress)
   "$here/launch/$s.sh" "$scenario" "${common[@]}" "${extra[@]}" > "$logs/$s.log" 2>&1 &
-  pid[$s]=$!
+  pids[$i]=$!
 done
 
 # Wait; show the logger's progress line; on the first failure stop the rest.
@@ -113,16 +124,16 @@ tick=0
 while [ -n "$(alive)" ]; do
   # Sample the shared-memory files the services use (they open them at start-up), often
   # at first, then every few seconds: this loop must not steal CPU from the services.
-  if [ "$tick" -lt 10 ] || [ $((tick % 20)) -eq 0 ]; then
-    shm_track "$track" $(for s in $(alive); do echo "${pid[$s]}"; done)
+  if [ "$tick" -lt 8 ] || [ $((tick % 20)) -eq 0 ]; then
+    shm_track "$track" $(for i in $(alive); do echo "${pids[$i]}"; done)
   fi
   tick=$((tick + 1))
-  for s in "${services[@]}"; do
-    if [ -z "${code[$s]:-}" ] && exited "${pid[$s]}"; then
+  for i in "${!pids[@]}"; do
+    if [ -z "${codes[$i]:-}" ] && exited "${pids[$i]}"; then
       c=0
-      wait "${pid[$s]}" || c=$?
-      code[$s]=$c
-      [ "$c" -ne 0 ] && [ -z "$failed" ] && failed="$s"
+      wait "${pids[$i]}" || c=$?
+      codes[$i]=$c
+      if [ "$c" -ne 0 ] && [ -z "$failed" ]; then failed="${services[$i]}"; fi
     fi
   done
   if [ -n "$failed" ]; then
@@ -138,35 +149,33 @@ while [ -n "$(alive)" ]; do
   sleep 0.25
 done
 [ "$show_progress" = 1 ] && printf '\n' >&2
-for s in "${services[@]}"; do
-  if [ -z "${code[$s]:-}" ]; then c=0; wait "${pid[$s]}" 2>/dev/null || c=$?; code[$s]=$c; fi
+for i in "${!pids[@]}"; do
+  if [ -z "${codes[$i]:-}" ]; then c=0; wait "${pids[$i]}" 2>/dev/null || c=$?; codes[$i]=$c; fi
 done
 trap - INT TERM
 
 shm_ok=1
 clean_shm || shm_ok=0
 
-status=0
-for s in "${services[@]}"; do
-  c="${code[$s]}"
-  [ "$c" -eq 0 ] && continue
-  status=1
+# The services that failed by themselves first, with their last words; then the rest.
+culprits="" others="" interrupted=""
+for i in "${!services[@]}"; do
+  s="${services[$i]}"
+  c="${codes[$i]}"
   case "$c" in
-    2) why="stopped because another service failed" ;;
-    130|143) why="interrupted" ;;
-    137) why="killed (SIGKILL)" ;;
-    *) why="failed" ;;
+    0) ;;
+    2) others="$others $s" ;;
+    130|143) interrupted="$interrupted $s" ;;
+    *) culprits="$culprits $s"
+       if [ "$c" -eq 137 ]; then why="was killed (SIGKILL)"; elif [ "$c" -gt 128 ]; then why="died of signal $((c - 128))"; else why="failed"; fi
+       echo "run.sh: service $s $why (exit $c); last lines of $logs/$s.log:" >&2
+       tail -n 5 "$logs/$s.log" | tr '\r' '\n' | grep -v '^t = ' | grep . | sed 's/^/    /' >&2 || true ;;
   esac
-  echo "run.sh: service $s $why (exit $c); last lines of $logs/$s.log:" >&2
-  tail -n 5 "$logs/$s.log" | tr '\r' '\n' | grep -v '^t = ' | sed 's/^/    /' >&2 || true
 done
-if [ "$status" -ne 0 ]; then
-  first=""
-  for s in "${services[@]}"; do
-    c="${code[$s]}"
-    [ "$c" -ne 0 ] && [ "$c" -ne 2 ] && first="$first $s"
-  done
-  die "the run failed:${first:- $failed} (run directory: $out)"
+[ -z "$interrupted" ] || echo "run.sh: interrupted:$interrupted" >&2
+[ -z "$others" ] || echo "run.sh: stopped because of it:$others (logs in $logs)" >&2
+if [ -n "$culprits$others$interrupted" ]; then
+  die "the run failed:${culprits:-$others$interrupted} (run directory: $out)"
 fi
 [ "$shm_ok" = 1 ] || die "shared-memory files of this run were left behind"
 

@@ -9,6 +9,8 @@ foreach(src ${unit_sources})
   target_link_libraries(${name} PRIVATE gyrocosim::model gyrocosim::config gyrocosim::laws
                         gyrocosim::trajectory gyrocosim::stability gyrocosim::output gyrocosim::sim
                         GTest::gtest GTest::gtest_main)
+  target_compile_definitions(${name} PRIVATE GYROCOSIM_SOURCE_DIR="${CMAKE_SOURCE_DIR}"
+                             GYROCOSIM_BINARY_DIR="${CMAKE_BINARY_DIR}")
   set_target_properties(${name} PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/tests)
   gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES LABELS unit)
 endforeach()

@@ -26,15 +26,26 @@ class ProgressLine {
     const auto now = Clock::now();
     if (!last && now - shown_ < std::chrono::milliseconds(500)) return;
     shown_ = now;
-    const double rtf = wall_s > 0.0 ? t / wall_s : 0.0;
-    const double eta = rtf > 0.0 ? (total_s_ - t) / rtf : 0.0;
-    std::fprintf(stderr, "\rt = %.1f / %.1f s  RTF %.1f  ETA %.0f s   %s", t, total_s_, rtf, eta, last ? "\n" : "");
+    if (t <= 0.0 || wall_s <= 0.0) {
+      std::fprintf(stderr, "\rt = %.1f / %.1f s", t, total_s_);
+    } else {
+      const double rtf = t / wall_s;
+      std::fprintf(stderr, "\rt = %.1f / %.1f s  RTF %.1f  ETA %.0f s   ", t, total_s_, rtf, (total_s_ - t) / rtf);
+    }
+    pending_ = !last;
+    if (last) std::fputc('\n', stderr);
     std::fflush(stderr);
+  }
+  // Ends the line, so that an error message that follows starts on its own line.
+  void end() {
+    if (pending_) std::fputc('\n', stderr);
+    pending_ = false;
   }
 
  private:
   bool enabled_;
   double total_s_;
+  bool pending_ = false;
   Clock::time_point shown_{};
 };
 
@@ -87,6 +98,7 @@ void run(dds::ServiceContext& context) {
     tables.close();
   } catch (const std::exception& e) {
     // Whatever was received stays on disk, and the summary says how the run ended.
+    progress.end();
     tables.close();
     record();
     summary.status = dynamic_cast<const dds::Interrupted*>(&e) != nullptr ? "interrupted" : "failed";

@@ -30,7 +30,7 @@ constexpr const char* kUsage =
     "  Reads the sections earth (optional), gyrosphere, correction and stability; the options\n"
     "  override the stability section's box. --json prints one JSON object; --png writes a map\n"
     "  of the admissible region in (phi, v_N). For a single rotor a33_star and min_delta_star\n"
-    "  are null. Exit 0 whether the conditions hold or not (see the verdict / "holds").\n";
+    "  are null. Exit 0 whether the conditions hold or not (see the verdict line, or the JSON key holds).\n";
 
 struct UsageError {
   std::string message;

@@ -206,7 +206,8 @@ TEST(Laws, SingleRotorAppliesOnlyMZetaAndMXStarWithHEqualTwoB) {
   std::mt19937_64 rng(43);
   std::uniform_real_distribution<double> u(-1.0, 1.0);
   for (int i = 0; i < 200; ++i) {
-    const Measurement m{u(rng), 0.0, 3 * u(rng)};
+    // gamma != 0 although a single rotor has none: M_z, M_y1 must stay 0 whatever is measured.
+    const Measurement m{u(rng), 3 * u(rng), 3 * u(rng)};
     const model::Instruments inst{600 * std::fabs(u(rng)), 1.4 * u(rng)};
     const Torques got = law->torques(m, inst, 0.0);
     EXPECT_EQ(got.m_z, 0.0);

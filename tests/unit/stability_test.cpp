@@ -144,7 +144,7 @@ TEST(Section2, BoundOnSIsEnforced26) {
   } catch (const ConfigError& e) {
     const std::string msg = e.what();
     EXPECT_NE(msg.find("stability.s"), std::string::npos) << msg;
-    EXPECT_NE(msg.find("(2.6)"), std::string::npos) << msg;
+    EXPECT_NE(msg.find("violates (2.6)"), std::string::npos) << msg;
     EXPECT_NE(msg.find("2.25e-05"), std::string::npos) << msg;
   }
   p.s = 2.25e-5;  // strict inequality
@@ -162,7 +162,7 @@ TEST(Section2, BoundOnKappaIsEnforced27) {
   } catch (const ConfigError& e) {
     const std::string msg = e.what();
     EXPECT_NE(msg.find("gyrosphere.kappa"), std::string::npos) << msg;
-    EXPECT_NE(msg.find("(2.7)"), std::string::npos) << msg;
+    EXPECT_NE(msg.find("violates (2.7)"), std::string::npos) << msg;
     EXPECT_NE(msg.find("0.00144"), std::string::npos) << msg;
   }
   p.gyro.kappa = 0.00144 * (1.0 + 1e-6);

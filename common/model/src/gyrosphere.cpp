@@ -97,7 +97,7 @@ GyroRates two_rotor_rates(const GyroParams& gyro, const EarthParams& earth, cons
   r.alpha = (m.m_xstar / h_star - u.u1 * sa * sb + u.u2 * ca * sb - u.u3 * cb) / cb;
   // Fourth equation divided by Xi*.
   r.gamma = (gyro.kappa * std::sin(x.delta) * std::cos(x.delta) - m.m_y1) / xi_star -
-            r.alpha * sb + u.u1 * sa * cb + u.u2 * ca * cb - u.u3 * sb;
+            r.alpha * sb + u.u1 * sa * cb - u.u2 * ca * cb - u.u3 * sb;
   require_finite_rates(r);
   return r;
 }

@@ -116,14 +116,16 @@ Extremum compass_search(const std::function<double(const BoxPoint&)>& f, const B
 
 }  // namespace
 
+void throw_nan(const BoxPoint& p) {
+  std::ostringstream msg;
+  msg << "stability: NaN in the box search at phi = " << p.phi * kRadToDeg << " deg, v_N = " << p.vn
+      << " m/s, v_E = " << p.ve << " m/s";
+  throw std::runtime_error(msg.str());
+}
+
 double checked(const std::function<double(const BoxPoint&)>& f, const BoxPoint& p) {
   const double v = f(p);
-  if (std::isnan(v)) {
-    std::ostringstream msg;
-    msg << "stability: NaN in the box search at phi = " << p.phi * kRadToDeg << " deg, v_N = " << p.vn
-        << " m/s, v_E = " << p.ve << " m/s";
-    throw std::runtime_error(msg.str());
-  }
+  if (std::isnan(v)) throw_nan(p);
   return v;
 }
 
@@ -133,13 +135,17 @@ std::vector<Extremum> minimize_all(const std::vector<std::function<double(const 
                                    bool* stopped) {
   const Grid g = make_grid(box, settings);
   const std::size_t m = quantities.size();
-  std::vector<std::vector<double>> values(m, std::vector<double>(g.size()));
+  // Reused across calls: the bisections evaluate hundreds of boxes, and a fresh ~0.5 MB
+  // allocation each time costs more in page faults than the evaluation itself.
+  thread_local std::vector<std::vector<double>> values;
+  values.resize(m);
+  for (auto& v : values) v.resize(g.size());
   if (stopped) *stopped = false;
   for (std::size_t k = 0; k < g.size(); ++k) {
     const BoxPoint p = to_point(g.coords(k));
     const std::array<double, 4> v = all_at_once(p);
     for (std::size_t j = 0; j < m; ++j) {
-      if (std::isnan(v[j])) checked([&](const BoxPoint&) { return v[j]; }, p);  // throws with the point
+      if (std::isnan(v[j])) throw_nan(p);
       values[j][k] = v[j];
       if (stop_at_non_positive && !(v[j] > 0.0)) {
         if (stopped) *stopped = true;

@@ -8,6 +8,7 @@
 
 namespace gyrocosim::stability::detail {
 
+[[noreturn]] void throw_nan(const BoxPoint& p);
 // f(p), throwing std::runtime_error naming the point if it is NaN.
 double checked(const std::function<double(const BoxPoint&)>& f, const BoxPoint& p);
 

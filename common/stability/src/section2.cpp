@@ -197,7 +197,7 @@ LyapunovForm216 Section2::form_216(double lat, double vn, double ve) const {
   LyapunovForm216 a;
   a.a11 = -(e1 + c.f1 + (e1 * H_ / K) * c.f2);
   a.a12 = 0.5 * ((e1 / w1) * c.f1 - (H_ / (w1 * K)) * (w1 * w1 - e1 * e1) * c.f2 - (K / (w1 * H_)) * (s_ - c.f2));
-  a.a22 = -e1 * (1.0 + (H_ / K) * c.f2);
+  a.a22 = -e1 * (1.0 - (H_ / K) * c.f2);
   if (!single_rotor_) {
     // 2 Xi in the denominators of a14, a24, a34* (the OCR misprints it as 2 eps).
     a.a14 = -(K / (2.0 * Xi_)) * c.F1;

@@ -140,25 +140,23 @@ int service_main(int argc, char** argv, msg::Role role, const char* program, con
     return kExitFailed;
   }
 
-  int code = 0;
-  std::string error;
   try {
     ServiceContext context{scenario, options, *session};
     body(context);
     return 0;
-  } catch (const Interrupted& e) {
-    code = 128 + e.signal_number();
-    error = e.what();
   } catch (const PeerError& e) {
-    code = kExitPeerFailed;
-    error = std::string("stopped: ") + e.what();
+    std::cerr << program << ": stopped: " << e.what() << "\n";
+    session->announce_failure(e.what(), true);
+    return kExitPeerFailed;
+  } catch (const Interrupted& e) {
+    std::cerr << program << ": " << e.what() << "\n";
+    session->announce_failure(std::string(program) + ": " + e.what(), false);
+    return 128 + e.signal_number();
   } catch (const std::exception& e) {
-    code = kExitFailed;
-    error = e.what();
+    std::cerr << program << ": " << e.what() << "\n";
+    session->announce_failure(std::string(program) + ": " + e.what(), false);
+    return kExitFailed;
   }
-  std::cerr << program << ": " << error << "\n";
-  session->announce_failure(std::string(program) + ": " + error);
-  return code;
 }
 
 void Pacer::wait_for_step(std::int64_t step) {

@@ -7,6 +7,7 @@
 #include <iostream>
 #include <sstream>
 #include <thread>
+#include <cstdio>
 
 #include <fastdds/dds/subscriber/SampleInfo.hpp>
 
@@ -71,6 +72,7 @@ class Session::StatusListener : public fdds::DataReaderListener {
   };
 
   void on_liveliness_changed(fdds::DataReader*, const fdds::LivelinessChangedStatus& status) override {
+    std::fprintf(stderr, "DEBUG liveliness alive %d (%+d) not_alive %d (%+d)\n", status.alive_count, status.alive_count_change, status.not_alive_count, status.not_alive_count_change);
     if (status.not_alive_count_change > 0) push({status.last_publication_handle, true});
   }
   void on_subscription_matched(fdds::DataReader*, const fdds::SubscriptionMatchedStatus& status) override {
@@ -145,9 +147,9 @@ void Session::announce(msg::State state, std::int64_t step, const std::string& m
   }
 }
 
-void Session::announce_failure(const std::string& message) noexcept {
+void Session::announce_failure(const std::string& message, bool because_of_peer) noexcept {
   try {
-    announce(msg::STATE_FAILED, last_done_, message);
+    announce(because_of_peer ? msg::STATE_STOPPED : msg::STATE_FAILED, last_done_, message);
     // Give the peers a moment to receive the reason before this participant goes away.
     ReturnCode rc = status_writer_->wait_for_acknowledgments(eprosima::fastrtps::Duration_t(1, 0));
     if (rc != ReturnCode::RETCODE_OK) {
@@ -203,9 +205,11 @@ void Session::take_status() {
     it->state = status.state();
     it->step = status.step();
     it->handle = info.publication_handle;
+    if (status.state() == msg::STATE_STOPPED) throw PeerError(status.message().to_string());
     if (status.state() == msg::STATE_FAILED) {
-      throw PeerError("service " + who + " failed at step " + std::to_string(status.step()) + ": " +
-                      status.message().to_string());
+      const std::string when =
+          status.step() < 0 ? "during start-up" : "after step " + std::to_string(status.step());
+      throw PeerError("service " + who + " failed " + when + ": " + status.message().to_string());
     }
     if (status.role() == msg::ROLE_LOGGER) {
       if (status.state() == msg::STATE_RUNNING || status.state() == msg::STATE_FINISHED) {
@@ -223,6 +227,7 @@ void Session::check_lost() {
     auto it = std::find_if(peers_.begin(), peers_.end(), [&](const Peer& p) { return p.handle == lost.handle; });
     if (it == peers_.end()) continue;  // never took part (or this service itself)
     std::int64_t last = it->role == msg::ROLE_LOGGER ? logger_step_ : last_step_from_[it->role];
+    std::fprintf(stderr, "DEBUG role %d last %lld %lld %lld %lld\n", (int)it->role, (long long)last_step_from_[0], (long long)last_step_from_[1], (long long)last_step_from_[2], (long long)last_step_from_[3]);
     std::ostringstream text;
     text << "lost service " << role_name(it->role) << " (" << it->instance << "): ";
     if (lost.liveliness) {
@@ -275,7 +280,7 @@ std::string Session::own_unmatched() const {
 
 std::string Session::startup_report(double waited_s) const {
   std::ostringstream text;
-  text << "start-up failed: after " << waited_s << " s (cosim.peer_timeout or --peer-timeout) ";
+  text << "start-up failed after " << waited_s << " s (cosim.peer_timeout or --peer-timeout): ";
   std::string missing, unready;
   for (msg::Role role : kRoles) {
     if (role == config_.role) continue;
@@ -287,14 +292,14 @@ std::string Session::startup_report(double waited_s) const {
     }
   }
   if (!missing.empty()) {
-    text << "missing service(s): " << missing << " (never seen on domain " << config_.domain << ", run "
+    // The others wait for the missing ones too: naming them is the whole story.
+    text << "missing service(s): " << missing << " (never seen on domain " << config_.domain << " in run "
          << hex(config_.run_id) << ")";
+    return text.str();
   }
-  if (!unready.empty()) {
-    text << (missing.empty() ? "" : "; ") << "seen but not ready (endpoints not matched): " << unready;
-  }
+  if (!unready.empty()) text << "service(s) seen but not ready (endpoints not matched): " << unready;
   std::string own = own_unmatched();
-  if (!own.empty()) text << "; this service still waits for: " << own;
+  if (!own.empty()) text << (unready.empty() ? "" : "; ") << "this service still waits for: " << own;
   return text.str();
 }
 

@@ -108,6 +108,7 @@ const char* state_name(msg::State state) {
     case msg::STATE_DONE: return "done";
     case msg::STATE_FINISHED: return "finished";
     case msg::STATE_FAILED: return "failed";
+    case msg::STATE_STOPPED: return "stopped";
   }
   return "(unknown state)";
 }

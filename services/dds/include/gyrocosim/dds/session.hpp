@@ -18,7 +18,8 @@
 //           written); then everyone exits 0.
 // faults    a service that fails announces FAILED with the reason; a peer whose status
 //           writer loses liveliness (cosim.liveliness_timeout) or leaves before FINISHED
-//           is lost. Either stops every other service (PeerError).
+//           is lost. Either stops every other service (PeerError), which announces
+//           STOPPED passing the first failure on unchanged.
 #include <atomic>
 #include <chrono>
 #include <cstdint>
@@ -111,9 +112,9 @@ class Session {
   std::int64_t last_done() const { return last_done_; }
 
   void announce(msg::State state, std::int64_t step, const std::string& message = {});
-  // Best effort (never throws): FAILED with the reason and last_done(), given a moment
-  // to be delivered.
-  void announce_failure(const std::string& message) noexcept;
+  // Best effort (never throws): FAILED (or, when `because_of_peer`, STOPPED) with the
+  // reason and last_done(), given a moment to be delivered.
+  void announce_failure(const std::string& message, bool because_of_peer) noexcept;
 
   // End of run for a service that writes data: acknowledgements, DONE, wait for FINISHED.
   void finish(std::int64_t last_step);

@@ -1,0 +1,15 @@
+# Integration tests: bash scripts that run the services as real processes over real
+# Fast DDS (the loopback profile). Each test gets its own DDS domain id and work
+# directory, so ctest -j can run them side by side; each checks that it leaves no
+# process and no Fast DDS shared-memory file behind.
+function(gyrocosim_integration_test name domain timeout)
+  add_test(NAME integration.${name}
+           COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/${name}.sh ${CMAKE_BINARY_DIR}/bin ${domain}
+                   ${CMAKE_CURRENT_BINARY_DIR}/${name})
+  set_tests_properties(integration.${name} PROPERTIES LABELS integration TIMEOUT ${timeout})
+endfunction()
+
+gyrocosim_integration_test(local_equivalence 110 180)
+gyrocosim_integration_test(order_and_repeat 111 300)
+gyrocosim_integration_test(missing_service 112 180)
+gyrocosim_integration_test(run_script 113 300)

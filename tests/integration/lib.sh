@@ -1,0 +1,157 @@
+# Sourced by the integration tests: tests/integration/<test>.sh BIN_DIR DOMAIN WORK_DIR.
+# Real processes, started through deploy/launch/<service>.sh, over real Fast DDS on the
+# loopback profile. Every test has its own DDS domain (so ctest -j can run them side by
+# side) and its own work directory; on exit it stops whatever it started and fails if a
+# process or a Fast DDS shared-memory file of its own is left behind.
+set -euo pipefail
+
+[ $# -eq 3 ] || { echo "usage: $0 BIN_DIR DOMAIN WORK_DIR" >&2; exit 2; }
+BIN="$1"
+DOMAIN="$2"
+WORK="$3"
+TESTS="$(cd "$(dirname "${BASH_SOURCE[0]}")" && pwd)"
+REPO="$(cd "$TESTS/../.." && pwd)"
+SCENARIOS="$TESTS/scenarios"
+LAUNCH="$REPO/deploy/launch"
+export GYROCOSIM_BIN_DIR="$BIN"
+export GYROCOSIM_PROFILE=local
+source "$LAUNCH/shm.sh"
+
+rm -rf "$WORK"
+mkdir -p "$WORK"
+SHM_TRACK="$WORK/shm-files"
+: > "$SHM_TRACK"
+ALL_PIDS=()      # every process this test started
+declare -A PID   # service -> pid of the current run
+declare -A CODE  # service -> exit code of the current run
+
+fail() {
+  echo "FAIL: $*" >&2
+  exit 1
+}
+
+exited() { [ ! -e "/proc/$1" ] || [ "$(awk '{print $3}' "/proc/$1/stat" 2>/dev/null)" = Z ]; }
+
+# The services running on this test's domain, also those deploy/run.sh started.
+on_domain() {
+  local f
+  for f in /proc/[0-9]*/cmdline; do
+    { tr '\0' ' ' < "$f"; } 2>/dev/null | grep -q "gyro-[a-z]* .*--domain $DOMAIN " && echo "${f//[^0-9]/}"
+  done
+  return 0
+}
+
+# On exit: stop what still runs, then check that nothing of this test is left.
+finish() {
+  local status=$? p left=() t
+  for p in "${ALL_PIDS[@]}" $(on_domain); do exited "$p" || left+=("$p"); done
+  if [ ${#left[@]} -gt 0 ]; then
+    kill -TERM "${left[@]}" 2>/dev/null || true
+    for t in $(seq 50); do
+      local any=0
+      for p in "${left[@]}"; do exited "$p" || any=1; done
+      [ "$any" = 0 ] && break
+      sleep 0.1
+    done
+    kill -KILL "${left[@]}" 2>/dev/null || true
+  fi
+  for p in "${ALL_PIDS[@]}"; do wait "$p" 2>/dev/null || true; done
+  for t in $(seq 50); do [ -z "$(on_domain)" ] && break; sleep 0.1; done
+  # Only now, with every process of this test gone: a file nobody maps is a leftover.
+  local files
+  files="$(shm_leftovers "$SHM_TRACK" "$DOMAIN")"
+  if [ -n "$files" ]; then
+    echo "FAIL: Fast DDS shared-memory files left behind:" $files >&2
+    rm -f $files
+    status=1
+  fi
+  if [ ${#left[@]} -gt 0 ] && [ "$status" -eq 0 ]; then
+    echo "FAIL: processes still running at the end: ${left[*]}" >&2
+    status=1
+  fi
+  [ "$status" -eq 0 ] && echo "PASS: $(basename "$0")"
+  exit "$status"
+}
+trap finish EXIT
+trap 'exit 130' INT TERM
+
+new_run_id() { od -An -N8 -tu8 /dev/urandom | tr -d ' '; }
+
+# start SERVICE LOG ARGS...: one service through its launch script, in the background.
+start() {
+  local service="$1" log="$2"
+  shift 2
+  "$LAUNCH/$service.sh" "$@" > "$log" 2>&1 &
+  PID[$service]=$!
+  ALL_PIDS+=($!)
+  shm_track "$SHM_TRACK" "$!"
+}
+
+# wait_all TIMEOUT_S: waits for every service in PID, recording CODE; fails on timeout.
+wait_all() {
+  local timeout="$1" begin s running
+  begin=$(date +%s)
+  CODE=()
+  while :; do
+    running=()
+    for s in "${!PID[@]}"; do
+      if [ -z "${CODE[$s]:-}" ]; then
+        if exited "${PID[$s]}"; then
+          local c=0
+          wait "${PID[$s]}" || c=$?
+          CODE[$s]=$c
+        else
+          running+=("${PID[$s]}")
+        fi
+      fi
+    done
+    [ ${#running[@]} -eq 0 ] && return 0
+    shm_track "$SHM_TRACK" "${running[@]}"
+    [ $(($(date +%s) - begin)) -lt "$timeout" ] || fail "services still running after ${timeout} s: ${!PID[*]}"
+    sleep 0.1
+  done
+}
+
+# distributed SCENARIO OUT_DIR "SERVICE[:DELAY_S] ..." : one distributed run, the
+# services started in the given order (each after its delay); all must exit 0.
+distributed() {
+  local scenario="$1" out="$2" order="$3" run_id item s delay
+  run_id="$(new_run_id)"
+  mkdir -p "$out/logs"
+  PID=()
+  for item in $order; do
+    s="${item%%:*}"
+    delay=0
+    [ "$item" != "$s" ] && delay="${item#*:}"
+    sleep "$delay"
+    local extra=()
+    [ "$s" = logger ] && extra=(--out "$out")
+    start "$s" "$out/logs/$s.log" "$scenario" --domain "$DOMAIN" --run-id "$run_id" "${extra[@]}"
+  done
+  wait_all 120
+  for s in "${!CODE[@]}"; do
+    if [ "${CODE[$s]}" -ne 0 ]; then
+      tail -n 20 "$out"/logs/*.log >&2
+      fail "$s exited with ${CODE[$s]} (order: $order)"
+    fi
+  done
+}
+
+# same_tables DIR_A DIR_B: the four CSV files are identical, byte for byte.
+same_tables() {
+  local f
+  for f in truth.csv measurements.csv torques.csv vehicle.csv; do
+    [ -s "$1/$f" ] || fail "$1/$f is missing or empty"
+    cmp "$1/$f" "$2/$f" || fail "$f differs between $1 and $2"
+  done
+}
+
+# rows DIR: the number of data rows of each table (all four must agree).
+rows() {
+  local n f
+  n=$(($(wc -l < "$1/truth.csv") - 1))
+  for f in measurements.csv torques.csv vehicle.csv; do
+    [ $(($(wc -l < "$1/$f") - 1)) -eq "$n" ] || fail "$1/$f does not have $n rows"
+  done
+  echo "$n"
+}

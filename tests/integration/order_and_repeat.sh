@@ -1,0 +1,25 @@
+#!/usr/bin/env bash
+# Determinism: two distributed runs give the same tables, bit for bit, and so do runs
+# with the services started in other orders and with delays between them (logger last,
+# plant first, ...) and a run slowed down by cosim.pace: the lockstep makes the result
+# independent of timing.
+source "$(dirname "${BASH_SOURCE[0]}")/lib.sh"
+
+scenario="$SCENARIOS/flight_short.yaml"
+distributed "$scenario" "$WORK/first" "logger plant correction trajectory"
+distributed "$scenario" "$WORK/again" "logger plant correction trajectory"
+same_tables "$WORK/first" "$WORK/again"
+distributed "$scenario" "$WORK/plant-first" "plant trajectory:0.5 correction:1 logger:1.5"
+same_tables "$WORK/first" "$WORK/plant-first"
+distributed "$scenario" "$WORK/trajectory-first" "trajectory correction:1 logger:0.3 plant:1"
+same_tables "$WORK/first" "$WORK/trajectory-first"
+
+# Paced at 120 x real time (slower than the loop runs unpaced here), the 180 s take at
+# least 1.5 s of wall time.
+sed 's/pace: fast/pace: 120/' "$scenario" > "$WORK/paced.yaml"
+distributed "$WORK/paced.yaml" "$WORK/paced" "correction logger trajectory plant"
+same_tables "$WORK/first" "$WORK/paced"
+wall=$(sed -n 's/.*"wall_s": \([0-9.e+-]*\).*/\1/p' "$WORK/paced/summary.json")
+awk -v w="$wall" 'BEGIN { exit !(w >= 1.5) }' ||
+  fail "paced run took $wall s of wall time, expected >= 1.5 s (180 s at 120 x real time)"
+echo "five runs identical; the paced one took $wall s"
