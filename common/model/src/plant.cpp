@@ -128,6 +128,7 @@ class CvodePlant final : public Plant {
     held_vn_ = motion.vn;
     held_ve_ = motion.ve;
     rhs_error_ = nullptr;
+    last_message_.clear();
     load_state(motion.lat);
     void* mem = mem_.get();
     check_cvode(CVodeReInit(mem, 0.0, y_.get()), "CVodeReInit");

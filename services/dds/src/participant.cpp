@@ -23,11 +23,11 @@ void load_profiles(const std::string& profile_file) {
   fdds::DomainParticipantQos qos;
   if (factory->get_participant_qos_from_profile(kParticipantProfile, qos) != ReturnCode::RETCODE_OK) {
     const char* env = std::getenv("FASTRTPS_DEFAULT_PROFILES_FILE");
-    std::string from = !profile_file.empty() ? "'" + profile_file + "'"
-                       : env != nullptr     ? "'" + std::string(env) + "' (FASTRTPS_DEFAULT_PROFILES_FILE)"
-                                            : "no file (FASTRTPS_DEFAULT_PROFILES_FILE is not set)";
-    throw DdsError(std::string("Fast DDS participant profile '") + kParticipantProfile + "' not found in " +
-                   from + ": pass --profile deploy/profiles/local.xml or start the service through "
+    std::string where = !profile_file.empty() ? "in '" + profile_file + "'"
+                        : env != nullptr      ? "in '" + std::string(env) + "' (FASTRTPS_DEFAULT_PROFILES_FILE)"
+                                              : "(no --profile given and FASTRTPS_DEFAULT_PROFILES_FILE not set)";
+    throw DdsError(std::string("Fast DDS participant profile '") + kParticipantProfile + "' not found " + where +
+                   ": pass --profile deploy/profiles/local.xml or start the service through "
                    "deploy/launch/<service>.sh");
   }
 }

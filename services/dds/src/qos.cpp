@@ -44,10 +44,13 @@ void require_depth(const fdds::HistoryQosPolicy& history, const fdds::ResourceLi
   }
 }
 
-void set_liveliness(fdds::LivelinessQosPolicy& liveliness, double lease_s, bool writer) {
-  liveliness.kind = fdds::AUTOMATIC_LIVELINESS_QOS;
+// MANUAL_BY_TOPIC, asserted by the service's main thread (Session::keep_alive): it detects
+// a hung main thread, not only a dead process, and Fast DDS 2.9 tracks it per writer
+// (its AUTOMATIC liveliness is not participant-aware: any live participant keeps every
+// automatic writer alive, eProsima/Fast-DDS#4373, fixed only in later versions).
+void set_liveliness(fdds::LivelinessQosPolicy& liveliness, double lease_s) {
+  liveliness.kind = fdds::MANUAL_BY_TOPIC_LIVELINESS_QOS;
   liveliness.lease_duration = eprosima::fastrtps::Duration_t(static_cast<long double>(lease_s));
-  if (writer) liveliness.announcement_period = eprosima::fastrtps::Duration_t(static_cast<long double>(lease_s / 4));
 }
 
 }  // namespace
@@ -76,7 +79,7 @@ fdds::DataWriterQos status_writer_qos(Participant& participant, double livelines
         std::string("reading the QoS profile '") + kStatusWriterProfile + "'");
   require_reliable(qos.reliability(), kStatusWriterProfile);
   require_durability(qos.durability(), fdds::TRANSIENT_LOCAL_DURABILITY_QOS, kStatusWriterProfile);
-  set_liveliness(qos.liveliness(), liveliness_timeout_s, true);
+  set_liveliness(qos.liveliness(), liveliness_timeout_s);
   return qos;
 }
 
@@ -86,7 +89,7 @@ fdds::DataReaderQos status_reader_qos(Participant& participant, double livelines
         std::string("reading the QoS profile '") + kStatusReaderProfile + "'");
   require_reliable(qos.reliability(), kStatusReaderProfile);
   require_durability(qos.durability(), fdds::TRANSIENT_LOCAL_DURABILITY_QOS, kStatusReaderProfile);
-  set_liveliness(qos.liveliness(), liveliness_timeout_s, false);
+  set_liveliness(qos.liveliness(), liveliness_timeout_s);
   return qos;
 }
 

@@ -7,7 +7,6 @@
 #include <iostream>
 #include <sstream>
 #include <thread>
-#include <cstdio>
 
 #include <fastdds/dds/subscriber/SampleInfo.hpp>
 
@@ -72,7 +71,6 @@ class Session::StatusListener : public fdds::DataReaderListener {
   };
 
   void on_liveliness_changed(fdds::DataReader*, const fdds::LivelinessChangedStatus& status) override {
-    std::fprintf(stderr, "DEBUG liveliness alive %d (%+d) not_alive %d (%+d)\n", status.alive_count, status.alive_count_change, status.not_alive_count, status.not_alive_count_change);
     if (status.not_alive_count_change > 0) push({status.last_publication_handle, true});
   }
   void on_subscription_matched(fdds::DataReader*, const fdds::SubscriptionMatchedStatus& status) override {
@@ -98,7 +96,11 @@ class Session::StatusListener : public fdds::DataReaderListener {
 };
 
 Session::Session(const SessionConfig& config)
-    : config_(config), instance_(make_instance(config.program)), listener_(std::make_unique<StatusListener>()) {
+    : config_(config),
+      instance_(make_instance(config.program)),
+      listener_(std::make_unique<StatusListener>()),
+      assert_period_(std::chrono::duration_cast<Clock::duration>(
+          std::chrono::duration<double>(config.liveliness_timeout / 4))) {
   participant_ = std::make_unique<Participant>(config.domain, instance_);
   fdds::Topic* topic = participant_->topic(kStatusTopic, fdds::TypeSupport(new msg::StatusPubSubType()));
 
@@ -152,7 +154,8 @@ void Session::announce_failure(const std::string& message, bool because_of_peer)
     announce(because_of_peer ? msg::STATE_STOPPED : msg::STATE_FAILED, last_done_, message);
     // Give the peers a moment to receive the reason before this participant goes away.
     ReturnCode rc = status_writer_->wait_for_acknowledgments(eprosima::fastrtps::Duration_t(1, 0));
-    if (rc != ReturnCode::RETCODE_OK) {
+    // A lost peer cannot acknowledge: only an own failure should reach every peer.
+    if (rc != ReturnCode::RETCODE_OK && !because_of_peer) {
       std::cerr << config_.program << ": warning: not every peer acknowledged the failure report within 1 s\n";
     }
   } catch (const std::exception& e) {
@@ -226,8 +229,6 @@ void Session::check_lost() {
     if (finished_) continue;
     auto it = std::find_if(peers_.begin(), peers_.end(), [&](const Peer& p) { return p.handle == lost.handle; });
     if (it == peers_.end()) continue;  // never took part (or this service itself)
-    std::int64_t last = it->role == msg::ROLE_LOGGER ? logger_step_ : last_step_from_[it->role];
-    std::fprintf(stderr, "DEBUG role %d last %lld %lld %lld %lld\n", (int)it->role, (long long)last_step_from_[0], (long long)last_step_from_[1], (long long)last_step_from_[2], (long long)last_step_from_[3]);
     std::ostringstream text;
     text << "lost service " << role_name(it->role) << " (" << it->instance << "): ";
     if (lost.liveliness) {
@@ -236,12 +237,20 @@ void Session::check_lost() {
     } else {
       text << "it left the domain before the end of the run";
     }
-    text << "; last step received from it: " << last;
+    const std::int64_t received = last_step_from_[it->role];
+    if (received >= 0) text << "; last step received from it: " << received;
+    if (logger_step_ >= 0) text << "; the logger reported every step up to " << logger_step_ << " written";
     throw PeerError(text.str());
   }
 }
 
+void Session::keep_alive_now(Clock::time_point now) {
+  check(status_writer_->assert_liveliness(), "asserting the liveliness of this service");
+  next_assert_ = now + assert_period_;
+}
+
 void Session::poll() {
+  keep_alive();
   if (int sig = pending_signal()) throw Interrupted(sig);
   take_status();
   check_lost();

@@ -60,6 +60,7 @@ class Writer : public Endpoint {
     sample.t_ns(step * config.dt_ns);
     const auto fields = Traits::fields(sample);
     check_fields(Traits::name, step, fields.data(), fields.size(), true);
+    session_.keep_alive();
     if (!writer_->write(&sample)) {
       throw DdsError(std::string("writing step ") + std::to_string(step) + " on topic '" + Traits::name +
                      "' failed: the history stayed full for max_blocking_time (a reader stopped acknowledging?)");
@@ -109,6 +110,7 @@ class Reader : public Endpoint {
         check_fields(Traits::name, step, fields.data(), fields.size(), false);
         ++received_;
         session_.note_received(Traits::producer, step);
+        session_.keep_alive();
         return sample;
       }
       if (rc != ReturnCode::RETCODE_NO_DATA) check(rc, std::string("taking a sample of topic '") + Traits::name + "'");

@@ -17,7 +17,8 @@
 //           announces DONE and waits for the logger's FINISHED (files closed, summary
 //           written); then everyone exits 0.
 // faults    a service that fails announces FAILED with the reason; a peer whose status
-//           writer loses liveliness (cosim.liveliness_timeout) or leaves before FINISHED
+//           writer loses liveliness (MANUAL_BY_TOPIC, asserted by the main thread's
+//           waits, takes and writes; lease cosim.liveliness_timeout) or leaves before FINISHED
 //           is lost. Either stops every other service (PeerError), which announces
 //           STOPPED passing the first failure on unchanged.
 #include <atomic>
@@ -101,6 +102,13 @@ class Session {
   void poll();
   // Sleeps at most one slice on the status topic, then poll().
   void idle();
+  // Asserts this service's liveliness if a quarter of the lease has passed: called by
+  // poll() and by every take and write, so that a service loses it only when its main
+  // thread stops (killed, stopped or hung), never while it works.
+  void keep_alive() {
+    const auto now = std::chrono::steady_clock::now();
+    if (now >= next_assert_) keep_alive_now(now);
+  }
 
   // Flow control: blocks until the logger has written every topic up to `step`.
   void wait_for_logger(std::int64_t step);
@@ -134,6 +142,7 @@ class Session {
   };
   class StatusListener;
 
+  void keep_alive_now(std::chrono::steady_clock::time_point now);
   void take_status();
   void check_lost();
   bool all_ready() const;
@@ -154,6 +163,8 @@ class Session {
   std::int64_t last_step_from_[4] = {-1, -1, -1, -1};
   bool finished_ = false;  // the logger announced FINISHED: losing peers is normal now
   std::chrono::steady_clock::time_point started_at_;
+  std::chrono::steady_clock::duration assert_period_;
+  std::chrono::steady_clock::time_point next_assert_{};
 };
 
 }  // namespace gyrocosim::dds
