@@ -1,4 +1,5 @@
 include(GoogleTest)
+add_subdirectory(plugins)
 
 # Unit tests: tests/unit/<name>_test.cpp, one executable each, pure cores without DDS.
 file(GLOB unit_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/unit/*_test.cpp)
@@ -12,6 +13,7 @@ foreach(src ${unit_sources})
   target_compile_definitions(${name} PRIVATE GYROCOSIM_SOURCE_DIR="${CMAKE_SOURCE_DIR}"
                              GYROCOSIM_BINARY_DIR="${CMAKE_BINARY_DIR}")
   set_target_properties(${name} PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/tests)
+  add_dependencies(${name} gyrocosim_example_law ${GYROCOSIM_TEST_PLUGINS})
   gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES LABELS unit)
 endforeach()
 

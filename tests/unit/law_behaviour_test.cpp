@@ -25,7 +25,7 @@ struct Row {
   double t, alpha, lat, vn, ve;
 };
 
-struct Run {
+struct RunRows {
   std::vector<Row> rows;
 };
 
@@ -44,13 +44,13 @@ std::vector<std::vector<double>> read_csv(const fs::path& p) {
   return out;
 }
 
-Run run(const config::Scenario& sc) {
+RunRows run(const config::Scenario& sc) {
   const fs::path dir = fs::temp_directory_path() / ("gyrocosim-laws-" + std::to_string(::getpid()));
   sim::run_local(sc, dir.string());
   const auto truth = read_csv(dir / "truth.csv");
   const auto vehicle = read_csv(dir / "vehicle.csv");
   fs::remove_all(dir);
-  Run r;
+  RunRows r;
   for (std::size_t i = 0; i < truth.size(); ++i) {
     r.rows.push_back({truth[i][1], truth[i][2], vehicle[i][2], vehicle[i][4], vehicle[i][5]});
   }
@@ -69,18 +69,39 @@ double classical_deviation(const config::Scenario& sc, const Row& r) {
 
 }  // namespace
 
+config::Scenario with_dt(config::Scenario sc, double dt) {
+  sc.cosim.dt = dt;
+  sc.cosim.dt_ns = std::llround(dt * 1e9);
+  sc.cosim.steps = std::llround(sc.cosim.duration / dt);
+  return sc;
+}
+
+double max_abs_alpha(const RunRows& r) {
+  double worst = 0.0;
+  for (const auto& row : r.rows) worst = std::max(worst, std::fabs(row.alpha));
+  return worst;
+}
+
 TEST(CorrectedLaw, NoSpeedDeviationOnAnAircraftFlight) {
+  // The continuous law has no deviation at all (1.6). The sampled correction computer reads
+  // phi at t_k while the aircraft keeps flying north over the step: that leaves an O(dt)
+  // residue (2.4e-6 rad at dt = 0.1 s near 80 deg at 600 m/s). It must halve with dt, and
+  // at dt = 0.02 s the corrected compass keeps |alpha| <= 1e-6 rad on the whole flight.
   const auto sc = load("aircraft-high-latitude.yaml");
-  double worst = 0.0, max_lat = 0.0, max_speed = 0.0;
-  for (const auto& r : run(sc).rows) {
-    worst = std::max(worst, std::fabs(r.alpha));
+  const RunRows fine = run(with_dt(sc, 0.02));
+  double max_lat = 0.0, max_speed = 0.0;
+  for (const auto& r : fine.rows) {
     max_lat = std::max(max_lat, r.lat);
     max_speed = std::max(max_speed, std::hypot(r.vn, r.ve));
   }
   EXPECT_GT(max_lat, 79.0 * M_PI / 180);  // the flight really goes that far north
   EXPECT_EQ(max_speed, 600.0);
-  EXPECT_LE(worst, 1e-6);
-  std::printf("aircraft, corrected: max |alpha| = %.3e rad\n", worst);
+  const double e02 = max_abs_alpha(fine);
+  EXPECT_LE(e02, 1e-6);
+  const double e10 = max_abs_alpha(run(sc)), e05 = max_abs_alpha(run(with_dt(sc, 0.05)));
+  EXPECT_NEAR(e10 / e05, 2.0, 0.1);
+  std::printf("aircraft, corrected: max |alpha| = %.3e (dt 0.1), %.3e (dt 0.05), %.3e rad (dt 0.02)\n", e10, e05,
+              e02);
 }
 
 TEST(CorrectedLaw, NoSpeedDeviationOnAShipVoyage) {

@@ -125,9 +125,10 @@ TEST(Registry, UnknownLawIsAConfigErrorListingTheKnownOnes) {
   }
 }
 
-TEST(Registry, PluginIsNotYetSupported) {
+TEST(Registry, PluginWithoutALibraryIsRefused) {
   const std::string msg = config_error_of(two_rotor_scenario("plugin"));
-  EXPECT_NE(msg.find("not yet supported"), std::string::npos) << msg;
+  EXPECT_NE(msg.find("correction.path"), std::string::npos) << msg;
+  EXPECT_NE(msg.find("missing"), std::string::npos) << msg;
 }
 
 TEST(Registry, LawThatDoesNotFitThePlantModelIsRefused) {

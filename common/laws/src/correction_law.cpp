@@ -7,6 +7,7 @@
 #include <utility>
 
 #include "gyrocosim/config/error.hpp"
+#include "gyrocosim/laws/plugin_law.hpp"
 #include "gyrocosim/laws/roitenberg1965.hpp"
 
 namespace gyrocosim::laws {
@@ -138,10 +139,11 @@ std::vector<std::string> registered_laws() {
 
 std::unique_ptr<CorrectionLaw> make_law(const config::Scenario& scenario) {
   const std::string& law = scenario.correction.law;
-  if (law == "plugin") config_error(scenario, "correction.law", "'plugin' is not yet supported");
+  if (law == "plugin") return make_plugin_law(scenario);
   const auto found = registry().find(law);
   if (found == registry().end()) {
-    config_error(scenario, "correction.law", "unknown law '" + law + "'; known laws: " + known_laws());
+    config_error(scenario, "correction.law",
+                 "unknown law '" + law + "'; known laws: " + known_laws() + ", and plugin (with correction.path)");
   }
   std::unique_ptr<CorrectionLaw> made = found->second(scenario);
   if (!made) config_error(scenario, "correction.law", "the factory of law '" + law + "' returned nothing");

@@ -60,6 +60,9 @@ class PluginLaw final : public CorrectionLaw {
 std::unique_ptr<CorrectionLaw> make_plugin_law(const config::Scenario& s) {
   const std::string& path = s.correction.plugin_path;
   const std::string where = s.source + ": correction.path: " + path + ": ";
+  if (path.empty()) {
+    throw config::ConfigError(s.source + ": correction.path: missing (law: plugin needs the path of a shared library)");
+  }
   auto library = std::make_unique<Library>();
   library->handle = dlopen(path.c_str(), RTLD_NOW | RTLD_LOCAL);
   if (!library->handle) throw config::ConfigError(where + "cannot load the plugin: " + dlerror());

@@ -1,0 +1,10 @@
+# Broken law plugins that the loader must refuse (tests/unit/plugin_test.cpp).
+foreach(variant WRONG_ABI NO_ENTRY NAN_TORQUE FAIL_CALL REFUSE_CONFIG)
+  string(TOLOWER ${variant} name)
+  add_library(broken_law_${name} MODULE broken_laws.c)
+  target_compile_definitions(broken_law_${name} PRIVATE ${variant})
+  target_include_directories(broken_law_${name} PRIVATE ${PROJECT_SOURCE_DIR}/common/laws/include)
+  target_compile_options(broken_law_${name} PRIVATE -Wall -Wextra -Werror)
+  list(APPEND broken_law_targets broken_law_${name})
+endforeach()
+set(GYROCOSIM_TEST_PLUGINS ${broken_law_targets} PARENT_SCOPE)
