@@ -61,7 +61,14 @@ track="$logs/shm-files"
 # Indexed by the position of the service in $services.
 pids=()
 codes=()
-exited() { [ ! -e "/proc/$1" ] || [ "$(awk '{print $3}' "/proc/$1/stat" 2>/dev/null)" = Z ]; }
+# A process has exited when it is gone or a zombie (field 3 of /proc/PID/stat; bash
+# builtins only: this runs every tick and must not steal CPU from the services).
+exited() {
+  local stat
+  { read -r stat < "/proc/$1/stat"; } 2>/dev/null || return 0
+  stat="${stat##*) }"
+  [ "${stat%% *}" = Z ]
+}
 # The indices of the services still running.
 alive() {
   local i
@@ -142,9 +149,10 @@ while [ -n "$(alive)" ]; do
     stop_all
     break
   fi
-  if [ "$show_progress" = 1 ]; then
-    line="$(tail -c 200 "$logs/logger.log" 2>/dev/null | tr '\r' '\n' | grep '^t = ' | tail -n 1 || true)"
-    [ -n "$line" ] && printf '\r%s' "$line" >&2
+  if [ "$show_progress" = 1 ] && [ $((tick % 2)) -eq 0 ]; then
+    line="$(tail -c 120 "$logs/logger.log" 2>/dev/null || true)"
+    line="${line##*$'\r'}"
+    [[ "$line" == "t = "* ]] && printf '\r%s' "${line%%$'\n'*}" >&2
   fi
   sleep 0.25
 done

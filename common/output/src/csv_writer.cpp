@@ -4,6 +4,7 @@
 #include <unistd.h>
 
 #include <cerrno>
+#include <charconv>
 #include <cstring>
 #include <stdexcept>
 
@@ -12,22 +13,30 @@ namespace gyrocosim::output {
 namespace {
 constexpr auto kMaxFlushDelay = std::chrono::milliseconds(100);
 
+// %.17g, through std::to_chars: several times faster than snprintf, and locale-free.
 void append_number(std::string& out, double v) {
   char buf[32];
-  const int n = std::snprintf(buf, sizeof buf, "%.17g", v);
-  out.append(buf, static_cast<std::size_t>(n));
+  const auto r = std::to_chars(buf, buf + sizeof buf, v, std::chars_format::general, 17);
+  out.append(buf, r.ptr);
 }
 }  // namespace
 
-std::string format_row(std::int64_t step, double t, const double* values, std::size_t count) {
-  std::string row = std::to_string(step);
-  row += ',';
-  append_number(row, t);
+void append_row(std::string& out, std::int64_t step, double t, const double* values, std::size_t count) {
+  char buf[24];
+  const auto r = std::to_chars(buf, buf + sizeof buf, step);
+  out.append(buf, r.ptr);
+  out += ',';
+  append_number(out, t);
   for (std::size_t i = 0; i < count; ++i) {
-    row += ',';
-    append_number(row, values[i]);
+    out += ',';
+    append_number(out, values[i]);
   }
-  row += '\n';
+  out += '\n';
+}
+
+std::string format_row(std::int64_t step, double t, const double* values, std::size_t count) {
+  std::string row;
+  append_row(row, step, t, values, count);
   return row;
 }
 
@@ -53,7 +62,7 @@ CsvWriter::~CsvWriter() {
 void CsvWriter::write_row(std::int64_t step, double t, std::initializer_list<double> values) {
   if (fd_ < 0) throw std::logic_error(path_ + ": write after close");
   if (values.size() + 2 != columns_) throw std::logic_error(path_ + ": wrong number of columns");
-  pending_ += format_row(step, t, values.begin(), values.size());
+  append_row(pending_, step, t, values.begin(), values.size());
   ++rows_;
   ++pending_rows_;
   if (pending_rows_ >= flush_interval_ || std::chrono::steady_clock::now() - last_flush_ >= kMaxFlushDelay) {
