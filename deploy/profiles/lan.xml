@@ -102,8 +102,9 @@
     <!-- Status topic (start-up handshake, the logger's progress, end of run, faults).
          RELIABLE + TRANSIENT_LOCAL + KEEP_LAST 1 per writer: each service's current state,
          also delivered to a service that starts later. The readers keep the last 64 samples
-         of all writers together. Liveliness (AUTOMATIC) is set by the services from
-         cosim.liveliness_timeout. -->
+         of all writers together. Liveliness is set by the services, not here:
+         MANUAL_BY_TOPIC with the lease cosim.liveliness_timeout, asserted by each service's
+         main thread, so that a killed, stopped or hung service is detected by the others. -->
     <data_writer profile_name="gyrocosim_status_writer">
       <topic>
         <historyQos><kind>KEEP_LAST</kind><depth>1</depth></historyQos>

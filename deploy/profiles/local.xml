@@ -2,11 +2,12 @@
 <!--
   gyrocosim's Fast DDS profile "local": all four services on one host.
   deploy/launch/*.sh point FASTRTPS_DEFAULT_PROFILES_FILE here (GYROCOSIM_PROFILE=lan
-  selects lan.xml instead; any service also takes --profile FILE). Edit freely, but the
-  services refuse settings that break the lockstep protocol: data and status endpoints
-  must be RELIABLE, the status endpoints TRANSIENT_LOCAL, and every data history must hold
-  at least 576 samples (the flow-control window: the trajectory runs at most 512 steps,
-  the plant at most 256 steps ahead of the logger, which reports every 32 steps).
+  selects lan.xml; a service started by hand takes a file with its option "profile").
+  Edit freely, but the services refuse settings that break the lockstep protocol: data
+  and status endpoints must be RELIABLE, the status endpoints TRANSIENT_LOCAL, and every
+  data history must hold at least 576 samples (the flow-control window: the trajectory
+  runs at most 512 steps, the plant at most 256 steps ahead of the logger, which reports
+  its progress every 32 steps).
 -->
 <dds xmlns="http://www.eprosima.com/XMLSchemas/fastRTPS_Profiles">
   <profiles>
@@ -106,8 +107,9 @@
     <!-- Status topic (start-up handshake, the logger's progress, end of run, faults).
          RELIABLE + TRANSIENT_LOCAL + KEEP_LAST 1 per writer: each service's current state,
          also delivered to a service that starts later. The readers keep the last 64 samples
-         of all writers together. Liveliness (AUTOMATIC) is set by the services from
-         cosim.liveliness_timeout. -->
+         of all writers together. Liveliness is set by the services, not here:
+         MANUAL_BY_TOPIC with the lease cosim.liveliness_timeout, asserted by each service's
+         main thread, so that a killed, stopped or hung service is detected by the others. -->
     <data_writer profile_name="gyrocosim_status_writer">
       <topic>
         <historyQos><kind>KEEP_LAST</kind><depth>1</depth></historyQos>

@@ -7,6 +7,7 @@
 #include <cstdio>
 #include <filesystem>
 #include <iostream>
+#include <thread>
 
 #include "gyrocosim/dds/endpoints.hpp"
 #include "gyrocosim/dds/service.hpp"
@@ -16,6 +17,7 @@
 namespace gyrocosim {
 namespace {
 using Clock = std::chrono::steady_clock;
+constexpr std::chrono::milliseconds kBatchWait{2};
 
 // "t = 312.4 / 900.0 s  RTF 85.2  ETA 7 s" on one terminal line, at most twice a second.
 class ProgressLine {
@@ -82,6 +84,13 @@ void run(dds::ServiceContext& context) {
   session.start();
   try {
     for (std::int64_t k = 0; k <= last; ++k) {
+      // Off the critical path, the logger need not wake up for every sample: when the
+      // last sample of this step (the torques) is not there yet, let a few steps
+      // accumulate, leaving the CPU to the loop. The flow control bounds how many.
+      if (torques.unread() == 0) {
+        session.poll();
+        std::this_thread::sleep_for(kBatchWait);
+      }
       const double t = model::step_time_s(k, dt_ns);
       tables.vehicle(k, t, dds::from_msg(vehicle.take(k)));
       instruments.take(k);  // not a table of the run directory: checked and counted

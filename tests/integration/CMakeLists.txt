@@ -13,3 +13,10 @@ gyrocosim_integration_test(local_equivalence 110 180)
 gyrocosim_integration_test(order_and_repeat 111 300)
 gyrocosim_integration_test(missing_service 112 180)
 gyrocosim_integration_test(run_script 113 300)
+
+# The services' checks of samples and command lines, without DDS (GoogleTest).
+add_executable(dds_checks_test dds_checks_test.cpp)
+target_compile_options(dds_checks_test PRIVATE ${GYROCOSIM_WARNINGS})
+target_link_libraries(dds_checks_test PRIVATE gyrocosim_dds GTest::gtest GTest::gtest_main)
+set_target_properties(dds_checks_test PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/tests)
+gtest_discover_tests(dds_checks_test DISCOVERY_TIMEOUT 60 PROPERTIES LABELS unit)

@@ -1,8 +1,8 @@
 #!/usr/bin/env bash
 # Determinism: two distributed runs give the same tables, bit for bit, and so do runs
 # with the services started in other orders and with delays between them (logger last,
-# plant first, ...) and a run slowed down by cosim.pace: the lockstep makes the result
-# independent of timing.
+# plant first, ...), over the other transport profile, and slowed down by cosim.pace:
+# the lockstep makes the result independent of timing.
 source "$(dirname "${BASH_SOURCE[0]}")/lib.sh"
 
 scenario="$SCENARIOS/flight_short.yaml"
@@ -14,6 +14,12 @@ same_tables "$WORK/first" "$WORK/plant-first"
 distributed "$scenario" "$WORK/trajectory-first" "trajectory correction:1 logger:0.3 plant:1"
 same_tables "$WORK/first" "$WORK/trajectory-first"
 
+# The other profile (UDPv4 on every interface, for services on several hosts).
+export GYROCOSIM_PROFILE=lan
+distributed "$scenario" "$WORK/lan" "logger correction trajectory plant"
+export GYROCOSIM_PROFILE=local
+same_tables "$WORK/first" "$WORK/lan"
+
 # Paced at 120 x real time (slower than the loop runs unpaced here), the 180 s take at
 # least 1.5 s of wall time.
 sed 's/pace: fast/pace: 120/' "$scenario" > "$WORK/paced.yaml"
@@ -22,4 +28,4 @@ same_tables "$WORK/first" "$WORK/paced"
 wall=$(sed -n 's/.*"wall_s": \([0-9.e+-]*\).*/\1/p' "$WORK/paced/summary.json")
 awk -v w="$wall" 'BEGIN { exit !(w >= 1.5) }' ||
   fail "paced run took $wall s of wall time, expected >= 1.5 s (180 s at 120 x real time)"
-echo "five runs identical; the paced one took $wall s"
+echo "six runs identical; the paced one took $wall s"

@@ -25,7 +25,7 @@ long long parse_integer(const std::string& option, const std::string& text, long
   std::size_t used = 0;
   long long value = 0;
   try {
-    value = std::stoll(text, &used, 0);
+    value = std::stoll(text, &used, 10);
   } catch (const std::exception&) {
     used = 0;
   }
@@ -40,7 +40,11 @@ std::uint64_t parse_run_id(const std::string& text) {
   std::size_t used = 0;
   unsigned long long value = 0;
   try {
-    if (!text.empty() && text[0] != '-') value = std::stoull(text, &used, 0);
+    const bool hex = text.rfind("0x", 0) == 0 || text.rfind("0X", 0) == 0;
+    if (!text.empty() && text[0] != '-' && text[0] != '+' && text.find(' ') == std::string::npos) {
+      value = std::stoull(hex ? text.substr(2) : text, &used, hex ? 16 : 10);
+      if (hex) used += 2;
+    }
   } catch (const std::exception&) {
     used = 0;
   }

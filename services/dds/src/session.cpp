@@ -173,6 +173,7 @@ void Session::take_status() {
     if (!info.valid_data) continue;
     const std::string instance = status.instance().to_string();
     if (instance == instance_) continue;
+    if (std::find(ignored_.begin(), ignored_.end(), instance) != ignored_.end()) continue;
     const std::string who = std::string(role_name(status.role())) + " (" + instance + ")";
     if (status.protocol_version() != kProtocolVersion) {
       throw std::runtime_error("service " + who + " speaks protocol version " +
@@ -192,15 +193,25 @@ void Session::take_status() {
     auto same = [&](const Peer& p) { return p.instance == instance; };
     auto it = std::find_if(peers_.begin(), peers_.end(), same);
     if (it == peers_.end()) {
-      if (status.role() == config_.role) {
-        throw std::runtime_error("refused service " + who + ": this " + role_name(config_.role) +
-                                 " service (" + instance_ + ") already has that role in run " +
-                                 hex(config_.run_id));
-      }
-      if (const Peer* other = find_peer(status.role())) {
-        throw std::runtime_error("refused service " + who + ": a " + role_name(status.role()) +
-                                 " service (" + other->instance + ") already takes part in run " +
-                                 hex(config_.run_id));
+      const Peer* other = find_peer(status.role());
+      if (status.role() == config_.role || other != nullptr) {
+        const std::string holder = status.role() == config_.role ? instance_ : other->instance;
+        if (started_) {
+          // A second instance joining a running co-simulation: it refuses itself (it sees
+          // that its role is taken); the run goes on without it.
+          std::cerr << config_.program << ": warning: ignoring service " << who << ": " << holder
+                    << " already has that role in run " << hex(config_.run_id) << "\n";
+          ignored_.push_back(instance);
+          continue;
+        }
+        if (status.role() == config_.role) {
+          throw std::runtime_error("another " + std::string(role_name(config_.role)) + " service (" + instance +
+                                   ") already takes part in run " + hex(config_.run_id) + " on domain " +
+                                   std::to_string(config_.domain) + ": this one (" + instance_ +
+                                   ") refuses to join (one instance of each service per run and domain)");
+        }
+        throw std::runtime_error("refused service " + who + ": " + holder + " already has that role in run " +
+                                 hex(config_.run_id) + " (one instance of each service per run and domain)");
       }
       peers_.push_back(Peer{instance, status.role(), status.state(), status.step(), info.publication_handle});
       it = std::prev(peers_.end());
@@ -332,6 +343,7 @@ void Session::start() {
     status_reader_->wait_for_unread_message(eprosima::fastrtps::Duration_t(0, 20000000));
   }
   started_at_ = Clock::now();
+  started_ = true;
 }
 
 void Session::wait_for_logger(std::int64_t step) {

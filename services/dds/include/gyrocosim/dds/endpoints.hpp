@@ -121,6 +121,8 @@ class Reader : public Endpoint {
   }
 
   std::int64_t received() const { return received_; }
+  // Samples that arrived and were not taken yet.
+  std::uint64_t unread() const { return reader_->get_unread_count(); }
   std::string unmatched() const override { return reader_unmatched(reader_, Traits::name); }
 
  private:

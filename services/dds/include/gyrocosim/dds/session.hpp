@@ -158,9 +158,11 @@ class Session {
   eprosima::fastdds::dds::DataReader* status_reader_ = nullptr;
   std::vector<Endpoint*> endpoints_;
   std::vector<Peer> peers_;
+  std::vector<std::string> ignored_;  // second instances that tried to join the running run
   std::int64_t logger_step_ = -1;
   std::int64_t last_done_ = -1;
   std::int64_t last_step_from_[4] = {-1, -1, -1, -1};
+  bool started_ = false;   // start() succeeded
   bool finished_ = false;  // the logger announced FINISHED: losing peers is normal now
   std::chrono::steady_clock::time_point started_at_;
   std::chrono::steady_clock::duration assert_period_;

@@ -1,0 +1,129 @@
+// What the services check on every received sample and on their command line
+// (services/dds), without starting DDS: each check must name what is wrong.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <limits>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+#include "gyrocosim/dds/endpoints.hpp"
+#include "gyrocosim/dds/service.hpp"
+#include "gyrocosim/dds/session.hpp"
+
+namespace gd = gyrocosim::dds;
+
+namespace {
+
+gd::SessionConfig config() {
+  gd::SessionConfig c;
+  c.run_id = 42;
+  c.dt_ns = 100000000;
+  c.domain = 7;
+  return c;
+}
+
+std::string header_error(std::uint64_t run_id, std::int64_t step, std::int64_t t_ns, std::int64_t expected) {
+  try {
+    gd::check_header("gyrocosim/torques", run_id, step, t_ns, config(), expected);
+  } catch (const std::runtime_error& e) {
+    return e.what();
+  }
+  return "";
+}
+
+gd::Options parse(std::vector<std::string> args, bool logger) {
+  args.insert(args.begin(), "gyro-test");
+  std::vector<char*> argv;
+  for (auto& a : args) argv.push_back(a.data());
+  return gd::parse_options(static_cast<int>(argv.size()), argv.data(), logger);
+}
+
+}  // namespace
+
+TEST(SampleHeader, AcceptsTheNextStepOfThisRun) {
+  EXPECT_EQ(header_error(42, 5, 500000000, 5), "");
+}
+
+TEST(SampleHeader, RefusesAnotherRun) {
+  const std::string e = header_error(43, 5, 500000000, 5);
+  EXPECT_NE(e.find("topic 'gyrocosim/torques': refused a sample of run 0x2b (this run is 0x2a)"), std::string::npos) << e;
+}
+
+TEST(SampleHeader, NamesAGapAndAStepGoingBack) {
+  std::string e = header_error(42, 7, 700000000, 5);
+  EXPECT_NE(e.find("expected step 5, received step 7 (steps went missing)"), std::string::npos) << e;
+  e = header_error(42, 4, 400000000, 5);
+  EXPECT_NE(e.find("expected step 5, received step 4 (a step went back or came twice)"), std::string::npos) << e;
+}
+
+TEST(SampleHeader, RefusesATimeThatDisagreesWithTheStep) {
+  const std::string e = header_error(42, 5, 250000000, 5);
+  EXPECT_NE(e.find("t_ns = 250000000 but step * dt_ns = 500000000"), std::string::npos) << e;
+}
+
+TEST(SampleFields, NamesTheNonFiniteField) {
+  for (double bad : {std::nan(""), std::numeric_limits<double>::infinity()}) {
+    const gd::Field fields[] = {{"m_zeta", 1.0}, {"m_z", bad}};
+    try {
+      gd::check_fields("gyrocosim/torques", 12, fields, 2, false);
+      ADD_FAILURE() << "no error for " << bad;
+    } catch (const std::runtime_error& e) {
+      EXPECT_NE(std::string(e.what()).find("topic 'gyrocosim/torques', step 12: field 'm_z' is"), std::string::npos)
+          << e.what();
+    }
+  }
+  const gd::Field good[] = {{"m_zeta", 1.0}, {"m_z", -0.0}};
+  EXPECT_NO_THROW(gd::check_fields("gyrocosim/torques", 12, good, 2, false));
+}
+
+TEST(ScenarioHash, IsFnv1a64) {
+  // Published FNV-1a 64-bit test vectors.
+  EXPECT_EQ(gd::fnv1a64(""), 0xcbf29ce484222325ull);
+  EXPECT_EQ(gd::fnv1a64("a"), 0xaf63dc4c8601ec8cull);
+  EXPECT_EQ(gd::fnv1a64("foobar"), 0x85944171f73967e8ull);
+}
+
+TEST(CommandLine, ReadsEveryOption) {
+  const gd::Options o = parse({"s.yaml", "--domain", "12", "--run-id", "0x10", "--peer-timeout", "2.5",
+                               "--profile", "p.xml", "--out", "dir", "--progress"},
+                              true);
+  EXPECT_EQ(o.scenario_path, "s.yaml");
+  EXPECT_EQ(o.domain, 12);
+  EXPECT_EQ(o.run_id.value(), 16u);
+  EXPECT_EQ(o.peer_timeout.value(), 2.5);
+  EXPECT_EQ(o.profile, "p.xml");
+  EXPECT_EQ(o.out_dir, "dir");
+  EXPECT_TRUE(o.progress);
+  EXPECT_EQ(parse({"s.yaml", "--domain", "012", "--run-id", "010"}, false).domain, 12);
+  EXPECT_EQ(parse({"s.yaml", "--run-id", "010"}, false).run_id.value(), 10u);  // decimal, not octal
+  EXPECT_EQ(parse({"s.yaml", "--run-id", "18446744073709551615"}, false).run_id.value(), 18446744073709551615ull);
+  const gd::Options d = parse({"s.yaml"}, false);
+  EXPECT_EQ(d.domain, 0);
+  EXPECT_FALSE(d.run_id.has_value());
+  EXPECT_FALSE(d.peer_timeout.has_value());
+}
+
+TEST(CommandLine, RefusesBadValuesNamingThem) {
+  auto error = [](std::vector<std::string> args, bool logger) -> std::string {
+    try {
+      parse(std::move(args), logger);
+    } catch (const std::invalid_argument& e) {
+      return e.what();
+    }
+    return "";
+  };
+  EXPECT_EQ(error({"s.yaml", "--domain", "233"}, false), "--domain 233: expected an integer in [0, 232]");
+  EXPECT_EQ(error({"s.yaml", "--domain", "3x"}, false), "--domain 3x: expected an integer in [0, 232]");
+  EXPECT_EQ(error({"s.yaml", "--peer-timeout", "0"}, false), "--peer-timeout 0: expected a positive number of seconds");
+  EXPECT_EQ(error({"s.yaml", "--run-id", "-1"}, false),
+            "--run-id -1: expected an unsigned 64-bit integer (decimal or 0x hex)");
+  EXPECT_EQ(error({"s.yaml", "--run-id", "0x"}, false),
+            "--run-id 0x: expected an unsigned 64-bit integer (decimal or 0x hex)");
+  EXPECT_EQ(error({"s.yaml", "--out", "d"}, false), "unknown option --out");
+  EXPECT_EQ(error({"s.yaml"}, true), "--out DIR is required");
+  EXPECT_EQ(error({}, false), "no scenario file given");
+  EXPECT_EQ(error({"a.yaml", "b.yaml"}, false), "more than one scenario file: a.yaml and b.yaml");
+  EXPECT_EQ(error({"s.yaml", "--domain"}, false), "--domain needs a value");
+}
