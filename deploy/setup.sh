@@ -11,9 +11,11 @@ packages=(
   gnuplot-nox iproute2 openssl procps python3
 )
 
+# One dpkg-query for all packages (a call per package costs a second on a slow VM).
+installed="$(dpkg-query -W -f='${Package} ${Status}\n' "${packages[@]}" 2>/dev/null | awk '/ install ok installed$/ {print $1}' || true)"
 missing=()
 for p in "${packages[@]}"; do
-  if ! dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed"; then
+  if ! grep -qx "$p" <<<"$installed"; then
     missing+=("$p")
   fi
 done
