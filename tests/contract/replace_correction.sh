@@ -1,0 +1,52 @@
+#!/usr/bin/env bash
+# The replacement contract is enough: gyro-standalone-correction (written only from the
+# README's contract, with none of gyrocosim's libraries) takes the place of gyro-correction
+# and the run's four tables equal gyro-sim's, bit for bit. Then the same for a plugin law
+# and for a trajectory replayed from a recorded vehicle.csv, in the distributed run.
+source "$(dirname "${BASH_SOURCE[0]}")/../integration/lib.sh"
+HERE="$(cd "$(dirname "${BASH_SOURCE[0]}")" && pwd)"
+scenario="$SCENARIOS/flight_short.yaml"
+
+"$BIN/gyro-sim" "$scenario" --out "$WORK/local" > "$WORK/local.log" 2>&1 || fail "gyro-sim: $(cat "$WORK/local.log")"
+
+# 1. The standalone correction computer in place of gyro-correction.
+out="$WORK/standalone"
+mkdir -p "$out/logs"
+run_id="$(new_run_id)"
+PID=()
+start logger "$out/logs/logger.log" "$scenario" --domain "$DOMAIN" --run-id "$run_id" --out "$out"
+start plant "$out/logs/plant.log" "$scenario" --domain "$DOMAIN" --run-id "$run_id"
+FASTRTPS_DEFAULT_PROFILES_FILE="$REPO/deploy/profiles/local.xml" \
+  "$BIN/gyro-standalone-correction" "$scenario" --domain "$DOMAIN" --run-id "$run_id" > "$out/logs/correction.log" 2>&1 &
+PID[correction]=$!
+ALL_PIDS+=($!)
+shm_track "$SHM_TRACK" "$!"
+start trajectory "$out/logs/trajectory.log" "$scenario" --domain "$DOMAIN" --run-id "$run_id"
+wait_all 120
+for s in "${!CODE[@]}"; do
+  [ "${CODE[$s]}" -eq 0 ] || { tail -n 20 "$out"/logs/*.log >&2; fail "$s exited with ${CODE[$s]}"; }
+done
+same_tables "$WORK/local" "$out"
+echo "standalone correction computer: tables identical to gyro-sim"
+
+# 2. The example plugin law, distributed, equals the built-in law's gyro-sim run.
+sed "s|law: roitenberg1965|law: plugin, path: $BIN/../lib/libgyrocosim_example_law.so|" "$scenario" > "$WORK/plugin.yaml"
+grep -q "law: plugin" "$WORK/plugin.yaml" || fail "could not make the plugin scenario"
+distributed "$WORK/plugin.yaml" "$WORK/plugin" "plant logger trajectory correction"
+same_tables "$WORK/local" "$WORK/plugin"
+echo "plugin law (distributed): tables identical to roitenberg1965 in gyro-sim"
+
+# 3. Replay of the recorded vehicle.csv, distributed.
+python3 - "$scenario" "$WORK/local/vehicle.csv" > "$WORK/replay.yaml" <<'PY'
+import re, sys
+text = open(sys.argv[1]).read()
+# Replace the vehicle section (start + legs) by a replay of the recording; keep instruments.
+m = re.search(r"^vehicle:.*?(?=^\S)", text, re.S | re.M)
+assert m, "no vehicle section"
+ins = re.search(r"instruments:\s*(\{[^}]*\})", m.group(0))
+body = "vehicle: {replay: %s%s}\n" % (sys.argv[2], ", instruments: " + ins.group(1) if ins else "")
+sys.stdout.write(text[:m.start()] + body + text[m.end():])
+PY
+distributed "$WORK/replay.yaml" "$WORK/replay" "correction trajectory logger plant"
+same_tables "$WORK/local" "$WORK/replay"
+echo "replayed trajectory (distributed): tables identical to the recorded run"
