@@ -1,13 +1,138 @@
 # Sourced by deploy/launch/<service>.sh: finds the program and the Fast DDS profile.
+# Environment (each also a launch option, taken out before the service sees the rest):
 #   GYROCOSIM_BIN_DIR   where the programs are (default: <repo>/build/bin)
-#   GYROCOSIM_PROFILE   "local" (default: shared memory + UDP on loopback, one host),
-#                       "lan" (UDPv4 on every interface, services on several hosts),
-#                       or the path of an XML file. If it is not set and
-#                       FASTRTPS_DEFAULT_PROFILES_FILE is, that file is used as it is.
+#   GYROCOSIM_PROFILE   --dds-profile NAME|FILE, one of
+#     local             (default) one host: shared memory + UDP on loopback
+#     lan               UDPv4 on every interface, multicast discovery: hosts of one LAN
+#     discovery-server  UDPv4 unicast only, no multicast: clients of a Fast DDS discovery
+#                       server (deploy/launch/discovery-server.sh) at
+#                       GYROCOSIM_DISCOVERY_SERVER (--discovery-server IP:PORT[;IP:PORT...])
+#     secure            local with DDS Security: authentication, access control, encryption,
+#                       the identity GYROCOSIM_SECURITY_DIR/<service> (--security-dir DIR,
+#                       made by deploy/security/make-certs.sh DIR)
+#     lan+secure        the same between hosts (local+secure = secure). Not with the
+#                       discovery server: Fast DDS 2.9 cannot secure it (deploy/README-hosts.md)
+#     FILE              the path of an XML file (with a "/" or ending in .xml), as it is.
+#   If GYROCOSIM_PROFILE is not set and FASTRTPS_DEFAULT_PROFILES_FILE is, that file is used
+#   as it is.
+#   GYROCOSIM_RUNTIME_DIR  where the rendered secure profiles go (default
+#                       ${XDG_RUNTIME_DIR:-/tmp}/gyrocosim-<uid>); XML has no variables, so a
+#                       service's key and certificate paths are written into a copy of
+#                       secure.xml (deploy/security/secure-profile.py), rewritten at each launch.
+
+# gyrocosim_profile_setup IDENTITY PARTICIPANT_PROFILE: resolves GYROCOSIM_PROFILE (and the
+# variables above) into FASTRTPS_DEFAULT_PROFILES_FILE and, for the discovery server,
+# ROS_DISCOVERY_SERVER. IDENTITY names the certificate directory under the security dir.
+# Exits with a message naming what is wrong. Also used by discovery-server.sh.
+gyrocosim_profile_setup() {
+  local identity="$1" participant="$2" who="launch/$1.sh"
+  local repo name base secure=0 file
+  repo="$(cd "$(dirname "${BASH_SOURCE[0]}")/../.." && pwd)"
+  if [ -z "${GYROCOSIM_PROFILE:-}" ] && [ -n "${FASTRTPS_DEFAULT_PROFILES_FILE:-}" ]; then
+    return 0
+  fi
+  name="${GYROCOSIM_PROFILE:-local}"
+  case "$name" in
+    */*|*.xml)
+      [ -r "$name" ] || { echo "$who: Fast DDS profile $name not found" >&2; exit 1; }
+      export FASTRTPS_DEFAULT_PROFILES_FILE="$name"
+      return 0 ;;
+    secure) base=local; secure=1 ;;
+    local|lan|discovery-server) base="$name" ;;
+    local+secure|lan+secure) base="${name%+secure}"; secure=1 ;;
+    discovery-server+secure)
+      # Blocked in Debian's Fast DDS 2.9.1: with security the server's GUID prefix is derived
+      # from its certificate, but 2.9 clients only know the well-known prefix of
+      # ROS_DISCOVERY_SERVER (secure discovery servers came in Fast DDS 2.10).
+      echo "$who: profile $name is not supported by Fast DDS 2.9 (a secure discovery server" \
+           "needs Fast DDS >= 2.10): use lan+secure between hosts" >&2
+      exit 1 ;;
+    *)
+      echo "$who: unknown profile '$name' (GYROCOSIM_PROFILE or --dds-profile): expected local, lan," \
+           "discovery-server, secure, lan+secure or the path of an XML file" >&2
+      exit 1 ;;
+  esac
+  file="$repo/deploy/profiles/$base.xml"
+  [ -r "$file" ] || { echo "$who: Fast DDS profile $file not found" >&2; exit 1; }
+
+  if [ "$base" = discovery-server ]; then
+    local servers="${GYROCOSIM_DISCOVERY_SERVER:-}" entry
+    if [ -z "$servers" ]; then
+      echo "$who: profile $name needs the discovery server's address: GYROCOSIM_DISCOVERY_SERVER=IP:PORT" \
+           "or --discovery-server IP:PORT (several: IP:PORT;IP:PORT, the n-th is server id n)" >&2
+      exit 1
+    fi
+    local -a entries
+    IFS=";" read -ra entries <<< "$servers"
+    for entry in "${entries[@]}"; do
+      # IPv4 or host name, optional port; an empty entry keeps a server id free (Fast DDS syntax).
+      if [ -n "$entry" ] && ! [[ "$entry" =~ ^[A-Za-z0-9.-]+(:[0-9]{1,5})?$ ]]; then
+        echo "$who: discovery server '$entry' in '$servers': expected IP:PORT (e.g. 10.0.0.5:11811)" >&2
+        exit 1
+      fi
+    done
+    # The Fast DDS 2.9 variable that makes every participant of a SIMPLE profile a client of
+    # these servers (see discovery-server.xml).
+    export ROS_DISCOVERY_SERVER="$servers"
+  else
+    # A value left in the environment (ROS 2 setups set it) would turn these profiles'
+    # participants into clients of a server that is not there.
+    unset ROS_DISCOVERY_SERVER
+  fi
+
+  if [ "$secure" = 1 ]; then
+    local dir="${GYROCOSIM_SECURITY_DIR:-}" runtime out sum
+    if [ -z "$dir" ]; then
+      echo "$who: profile $name needs the security material: make it with deploy/security/make-certs.sh DIR," \
+           "then set GYROCOSIM_SECURITY_DIR=DIR or pass --security-dir DIR" >&2
+      exit 1
+    fi
+    [ -d "$dir" ] || { echo "$who: security directory $dir (GYROCOSIM_SECURITY_DIR) not found" >&2; exit 1; }
+    dir="$(cd "$dir" && pwd)"
+    runtime="${GYROCOSIM_RUNTIME_DIR:-${XDG_RUNTIME_DIR:-/tmp}/gyrocosim-$(id -u)}"
+    mkdir -p -m 0700 "$runtime" || { echo "$who: cannot create $runtime (GYROCOSIM_RUNTIME_DIR)" >&2; exit 1; }
+    # One file per identity, transport and security directory: concurrent launches with
+    # other settings never overwrite each other's profile.
+    sum="$(printf '%s' "$dir" | cksum | cut -d' ' -f1)"
+    out="$runtime/$identity-$base-secure-$sum.xml"
+    python3 "$repo/deploy/security/secure-profile.py" --base "$file" --secure "$repo/deploy/profiles/secure.xml" \
+      --participant "$participant" --security-dir "$dir" --identity "$identity" --out "$out" ||
+      { echo "$who: could not render the secure profile (above)" >&2; exit 1; }
+    file="$out"
+  fi
+  export FASTRTPS_DEFAULT_PROFILES_FILE="$file"
+}
+
+# gyrocosim_launch_options ARGS...: takes the launch options out of ARGS into the variables
+# above; what is left is in GYROCOSIM_ARGS (an array), for the service.
+gyrocosim_launch_options() {
+  GYROCOSIM_ARGS=()
+  while [ $# -gt 0 ]; do
+    case "$1" in
+      --dds-profile|--discovery-server|--security-dir)
+        [ $# -ge 2 ] || { echo "launch: $1 needs a value" >&2; exit 1; }
+        gyrocosim_set_option "$1" "$2"
+        shift 2 ;;
+      --dds-profile=*|--discovery-server=*|--security-dir=*)
+        gyrocosim_set_option "${1%%=*}" "${1#*=}"
+        shift ;;
+      *) GYROCOSIM_ARGS+=("$1"); shift ;;
+    esac
+  done
+}
+
+gyrocosim_set_option() {
+  case "$1" in
+    --dds-profile) export GYROCOSIM_PROFILE="$2" ;;
+    --discovery-server) export GYROCOSIM_DISCOVERY_SERVER="$2" ;;
+    --security-dir) export GYROCOSIM_SECURITY_DIR="$2" ;;
+  esac
+}
+
 gyrocosim_launch() {
   local service="$1"
   shift
-  local here repo bin profile
+  local here repo bin
   here="$(cd "$(dirname "${BASH_SOURCE[0]}")" && pwd)"
   repo="$(cd "$here/../.." && pwd)"
   bin="${GYROCOSIM_BIN_DIR:-$repo/build/bin}/gyro-$service"
@@ -16,17 +141,7 @@ gyrocosim_launch() {
          "cmake -S $repo -B $repo/build -DCMAKE_BUILD_TYPE=Release && cmake --build $repo/build -j2)" >&2
     exit 1
   fi
-  if [ -n "${GYROCOSIM_PROFILE:-}" ] || [ -z "${FASTRTPS_DEFAULT_PROFILES_FILE:-}" ]; then
-    profile="${GYROCOSIM_PROFILE:-local}"
-    case "$profile" in
-      */*|*.xml) ;;
-      *) profile="$repo/deploy/profiles/$profile.xml" ;;
-    esac
-    if [ ! -r "$profile" ]; then
-      echo "launch/$service.sh: Fast DDS profile $profile not found (GYROCOSIM_PROFILE=local, lan or a file)" >&2
-      exit 1
-    fi
-    export FASTRTPS_DEFAULT_PROFILES_FILE="$profile"
-  fi
-  exec "$bin" "$@"
+  gyrocosim_launch_options "$@"
+  gyrocosim_profile_setup "$service" gyrocosim_participant
+  exec "$bin" "${GYROCOSIM_ARGS[@]}"
 }

@@ -3,11 +3,16 @@
 // It is off the critical path: nobody waits for it per step; it reports its progress
 // every kProgressInterval steps and the others stay a bounded number of steps ahead.
 // The run is finished only when every row is on disk and summary.json is written.
+// Crash safety: rows reach the kernel whole (CsvWriter), at the latest every 64 rows or
+// 100 ms, before every progress report, and whenever the logger waits for a sample (the
+// idle hook), so a killed logger loses at most what it took in its last ~0.1 s.
 #include <chrono>
 #include <cstdio>
 #include <filesystem>
 #include <iostream>
 #include <thread>
+
+#include <unistd.h>
 
 #include "gyrocosim/dds/endpoints.hpp"
 #include "gyrocosim/dds/service.hpp"
@@ -51,12 +56,26 @@ class ProgressLine {
   Clock::time_point shown_{};
 };
 
+// Clears the session's idle hook when the tables it flushes go away.
+class IdleFlush {
+ public:
+  IdleFlush(dds::Session& session, output::RunTables& tables) : session_(session) {
+    session_.set_idle_hook([&tables]() { tables.flush(); });
+  }
+  ~IdleFlush() { session_.set_idle_hook(nullptr); }
+  IdleFlush(const IdleFlush&) = delete;
+  IdleFlush& operator=(const IdleFlush&) = delete;
+
+ private:
+  dds::Session& session_;
+};
+
 void run(dds::ServiceContext& context) {
   const config::Scenario& scenario = context.scenario;
   dds::Session& session = context.session;
   const std::string& dir = context.options.out_dir;
   std::filesystem::create_directories(dir);
-  output::RunTables tables(dir);
+  if (::access(dir.c_str(), W_OK) != 0) throw std::runtime_error(dir + ": the output directory is not writable");
   dds::Reader<msg::Vehicle> vehicle(session);
   dds::Reader<msg::Instruments> instruments(session);
   dds::Reader<msg::Measurement> measurements(session);
@@ -82,6 +101,10 @@ void run(dds::ServiceContext& context) {
   };
 
   session.start();
+  // Only now, with this logger accepted into the run: a second logger that tries to join
+  // a running run refuses itself in start() and so never truncates the files.
+  output::RunTables tables(dir);
+  const IdleFlush idle_flush(session, tables);
   try {
     for (std::int64_t k = 0; k <= last; ++k) {
       // Off the critical path, the logger need not wake up for every sample: when the
@@ -101,7 +124,10 @@ void run(dds::ServiceContext& context) {
       tables.torques(k, t, dds::from_msg(torques.take(k)));
       summary.last_step = k;
       session.step_done(k);
-      if ((k + 1) % dds::kProgressInterval == 0 || k == last) session.announce(msg::STATE_RUNNING, k);
+      if ((k + 1) % dds::kProgressInterval == 0 || k == last) {
+        tables.flush();  // "written" in the progress report means handed to the kernel
+        session.announce(msg::STATE_RUNNING, k);
+      }
       progress.update(t, std::chrono::duration<double>(Clock::now() - session.started_at()).count(), k == last);
     }
     tables.close();

@@ -7,18 +7,25 @@
 // Reader::take (take_next_sample, else wait_for_unread_message for one slice).
 //
 //   gyro-bench-pingpong --role ping|pong --domain N [--samples M] [--warmup W]
-//                       [--profile FILE] [--timeout S] [--out FILE.json]
+//                       [--profile FILE] [--timeout S] [--wait SCHEME] [--out FILE.json]
 //
 // ping prints the round-trip percentiles and writes them (with its CPU time) to --out.
+// --wait slice (default) is the services' scheme; the others measure alternatives:
+// spin (poll without sleeping), listener (on_data_available wakes the waiting thread),
+// inline (answer inside on_data_available, in the middleware's receive thread). Both
+// roles must use the same scheme only for inline's statistics to be meaningful.
 #include <sys/resource.h>
 
 #include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <cstdint>
+#include <condition_variable>
 #include <cstdio>
+#include <functional>
 #include <fstream>
 #include <iostream>
+#include <mutex>
 #include <stdexcept>
 #include <string>
 #include <thread>
@@ -26,6 +33,7 @@
 
 #include <fastdds/dds/publisher/DataWriter.hpp>
 #include <fastdds/dds/subscriber/DataReader.hpp>
+#include <fastdds/dds/subscriber/DataReaderListener.hpp>
 #include <fastdds/dds/subscriber/SampleInfo.hpp>
 
 #include "gyrocosim/dds/error.hpp"
@@ -55,6 +63,7 @@ struct Options {
   std::string profile;
   double timeout_s = 30.0;
   std::string out;
+  std::string wait = "slice";
 };
 
 long parse_long(const std::string& option, const std::string& text, long lo, long hi) {
@@ -94,11 +103,16 @@ Options parse(int argc, char** argv) {
       o.timeout_s = static_cast<double>(parse_long(arg, value(), 1, 3600));
     } else if (arg == "--out") {
       o.out = value();
+    } else if (arg == "--wait") {
+      o.wait = value();
     } else {
       throw std::invalid_argument("unknown argument " + arg);
     }
   }
   if (o.role != "ping" && o.role != "pong") throw std::invalid_argument("--role must be ping or pong");
+  if (o.wait != "slice" && o.wait != "spin" && o.wait != "listener" && o.wait != "inline") {
+    throw std::invalid_argument("--wait " + o.wait + ": expected slice, spin, listener or inline");
+  }
   if (o.domain < 0) throw std::invalid_argument("--domain N is required (each benchmark run uses its own domain)");
   return o;
 }
@@ -124,14 +138,47 @@ class Writer {
   fdds::DataWriter* writer_ = nullptr;
 };
 
+// Wakes the waiting thread when data arrives (--wait listener), or answers in the
+// middleware's receive thread itself (--wait inline: `on_sample` runs in the callback).
+class Arrivals : public fdds::DataReaderListener {
+ public:
+  std::function<void(fdds::DataReader*)> on_sample;  // inline mode only
+
+  void on_data_available(fdds::DataReader* reader) override {
+    if (on_sample) {
+      on_sample(reader);
+      return;
+    }
+    std::lock_guard<std::mutex> lock(mutex_);
+    arrived_ = true;
+    cv_.notify_one();
+  }
+  // Waits for the next callback (or the timeout); false on timeout.
+  bool wait(Clock::duration timeout) {
+    std::unique_lock<std::mutex> lock(mutex_);
+    const bool got = cv_.wait_for(lock, timeout, [this] { return arrived_; });
+    arrived_ = false;
+    return got;
+  }
+
+ private:
+  std::mutex mutex_;
+  std::condition_variable cv_;
+  bool arrived_ = false;
+};
+
 class Reader {
  public:
-  Reader(Participant& p, const char* topic, fdds::TypeSupport type) : participant_(p) {
+  Reader(Participant& p, const char* topic, fdds::TypeSupport type, Arrivals* listener) : participant_(p) {
     fdds::DataReaderQos qos = gyrocosim::dds::data_reader_qos(p, topic);
-    reader_ = check_created(p.subscriber()->create_datareader(p.topic(topic, type), qos, nullptr),
+    reader_ = check_created(p.subscriber()->create_datareader(p.topic(topic, type), qos, listener,
+                                                              listener != nullptr ? fdds::StatusMask::data_available()
+                                                                                  : fdds::StatusMask::none()),
                             std::string("the reader of topic '") + topic + "'");
   }
   ~Reader() {
+    // No callback may run while the reader goes away.
+    if (reader_->set_listener(nullptr) != ReturnCode::RETCODE_OK) std::cerr << "warning: removing a listener failed\n";
     ReturnCode rc = participant_.subscriber()->delete_datareader(reader_);
     if (rc != ReturnCode::RETCODE_OK) std::cerr << "warning: deleting a data reader failed\n";
   }
@@ -144,20 +191,28 @@ class Reader {
   fdds::DataReader* reader_ = nullptr;
 };
 
-// The services' waiting scheme (services/dds endpoints.hpp, Reader::take): take the next
-// sample; if there is none, sleep on the reader for one slice and look again.
 template <class Msg>
-Msg take(fdds::DataReader* reader, std::int64_t expected_step, Clock::time_point deadline, const char* topic) {
+void check_step(const Msg& sample, std::int64_t expected_step, const char* topic) {
+  if (sample.step() != expected_step) {
+    throw std::runtime_error(std::string("topic '") + topic + "': expected step " + std::to_string(expected_step) +
+                             ", received " + std::to_string(sample.step()));
+  }
+}
+
+// Blocks until the sample of `expected_step` arrived. --wait slice is the services'
+// scheme (services/dds endpoints.hpp, Reader::take): take the next sample; if there is
+// none, sleep on the reader for one slice (wait_for_unread_message) and look again.
+// spin: look again at once (yielding the CPU); listener: sleep until on_data_available.
+template <class Msg>
+Msg take(fdds::DataReader* reader, Arrivals* arrivals, const std::string& wait, std::int64_t expected_step,
+         Clock::time_point deadline, const char* topic) {
   Msg sample;
   fdds::SampleInfo info;
   for (;;) {
     ReturnCode rc = reader->take_next_sample(&sample, &info);
     if (rc == ReturnCode::RETCODE_OK) {
       if (!info.valid_data) continue;
-      if (sample.step() != expected_step) {
-        throw std::runtime_error(std::string("topic '") + topic + "': expected step " +
-                                 std::to_string(expected_step) + ", received " + std::to_string(sample.step()));
-      }
+      check_step(sample, expected_step, topic);
       return sample;
     }
     if (rc != ReturnCode::RETCODE_NO_DATA) check(rc, std::string("taking a sample of topic '") + topic + "'");
@@ -165,8 +220,14 @@ Msg take(fdds::DataReader* reader, std::int64_t expected_step, Clock::time_point
       throw DdsError(std::string("no sample of step ") + std::to_string(expected_step) + " on topic '" + topic +
                      "' within the timeout: is the other role running on this domain?");
     }
-    reader->wait_for_unread_message(eprosima::fastrtps::Duration_t(
-        0, static_cast<std::uint32_t>(std::chrono::nanoseconds(gyrocosim::dds::kWaitSlice).count())));
+    if (wait == "slice") {
+      reader->wait_for_unread_message(eprosima::fastrtps::Duration_t(
+          0, static_cast<std::uint32_t>(std::chrono::nanoseconds(gyrocosim::dds::kWaitSlice).count())));
+    } else if (wait == "spin") {
+      std::this_thread::yield();
+    } else {
+      arrivals->wait(gyrocosim::dds::kWaitSlice);
+    }
   }
 }
 
@@ -211,45 +272,132 @@ double percentile(const std::vector<double>& sorted, double p) {
   return sorted[std::min(i, sorted.size() - 1)];
 }
 
+gyrocosim::msg::Measurement make_ping(std::int64_t k) {
+  gyrocosim::msg::Measurement m;
+  m.step(k);
+  m.t_ns(k * 100000000);
+  m.beta(1e-3 * static_cast<double>(k % 97));
+  m.gamma(-2e-4);
+  m.psi_plus_alpha(0.5);
+  return m;
+}
+
+gyrocosim::msg::Torques make_pong(const gyrocosim::msg::Measurement& m) {
+  gyrocosim::msg::Torques t;
+  t.step(m.step());
+  t.t_ns(m.t_ns());
+  t.m_zeta(m.beta());
+  t.m_xstar(m.gamma());
+  t.m_z(m.psi_plus_alpha());
+  t.m_y1(0.0);
+  return t;
+}
+
+// --wait inline: every sample is answered inside on_data_available (the middleware's
+// receive thread); the main thread only waits for the end. Errors are passed to it.
+class InlineLoop {
+ public:
+  void fail(const std::string& why) {
+    std::lock_guard<std::mutex> lock(mutex_);
+    if (error_.empty()) error_ = why;
+    done_ = true;
+    cv_.notify_all();
+  }
+  void finish() {
+    std::lock_guard<std::mutex> lock(mutex_);
+    done_ = true;
+    cv_.notify_all();
+  }
+  void wait(double timeout_s) {
+    std::unique_lock<std::mutex> lock(mutex_);
+    if (!cv_.wait_for(lock, std::chrono::duration<double>(timeout_s), [this] { return done_; })) {
+      throw DdsError("the round trips did not finish within the timeout");
+    }
+    if (!error_.empty()) throw std::runtime_error(error_);
+  }
+
+ private:
+  std::mutex mutex_;
+  std::condition_variable cv_;
+  bool done_ = false;
+  std::string error_;
+};
+
 int run(const Options& o) {
   gyrocosim::dds::load_profiles(o.profile);
   Participant participant(o.domain, "gyro-bench-pingpong-" + o.role);
   const bool ping = o.role == "ping";
   fdds::TypeSupport ping_type(new gyrocosim::msg::MeasurementPubSubType());
   fdds::TypeSupport pong_type(new gyrocosim::msg::TorquesPubSubType());
+  Arrivals arrivals;
+  const bool use_listener = o.wait == "listener" || o.wait == "inline";
   Writer writer(participant, ping ? kPingTopic : kPongTopic, ping ? ping_type : pong_type);
-  Reader reader(participant, ping ? kPongTopic : kPingTopic, ping ? pong_type : ping_type);
-  wait_matched(writer.get(), reader.get(), o.timeout_s);
-
   const long total = o.warmup + o.samples;
-  const auto slice = std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(o.timeout_s));
   std::vector<double> rtt_us;
   rtt_us.reserve(static_cast<std::size_t>(o.samples));
+  InlineLoop loop;
+  std::int64_t next = 0;  // inline: the step expected next
+  Clock::time_point sent_at;
+  if (o.wait == "inline") {
+    arrivals.on_sample = [&](fdds::DataReader* r) {
+      try {
+        for (;;) {
+          fdds::SampleInfo info;
+          if (ping) {
+            gyrocosim::msg::Torques t;
+            if (r->take_next_sample(&t, &info) != ReturnCode::RETCODE_OK) return;
+            if (!info.valid_data) continue;
+            const auto now = Clock::now();
+            check_step(t, next, kPongTopic);
+            if (next >= o.warmup) rtt_us.push_back(std::chrono::duration<double, std::micro>(now - sent_at).count());
+            if (++next == total) return loop.finish();
+            gyrocosim::msg::Measurement m = make_ping(next);
+            sent_at = Clock::now();
+            write(writer.get(), &m, kPingTopic, next);
+          } else {
+            gyrocosim::msg::Measurement m;
+            if (r->take_next_sample(&m, &info) != ReturnCode::RETCODE_OK) return;
+            if (!info.valid_data) continue;
+            check_step(m, next, kPingTopic);
+            gyrocosim::msg::Torques t = make_pong(m);
+            write(writer.get(), &t, kPongTopic, next);
+            if (++next == total) return loop.finish();
+          }
+        }
+      } catch (const std::exception& e) {
+        loop.fail(e.what());
+      }
+    };
+  }
+  Reader reader(participant, ping ? kPongTopic : kPingTopic, ping ? pong_type : ping_type,
+                use_listener ? &arrivals : nullptr);
+  wait_matched(writer.get(), reader.get(), o.timeout_s);
+
+  const auto timeout = std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(o.timeout_s));
   const double cpu0 = cpu_seconds();
   const auto wall0 = Clock::now();
-  for (std::int64_t k = 0; k < total; ++k) {
+  if (o.wait == "inline") {
     if (ping) {
-      gyrocosim::msg::Measurement m;
-      m.step(k);
-      m.t_ns(k * 100000000);
-      m.beta(1e-3 * static_cast<double>(k % 97));
-      m.gamma(-2e-4);
-      m.psi_plus_alpha(0.5);
-      const auto t0 = Clock::now();
-      write(writer.get(), &m, kPingTopic, k);
-      take<gyrocosim::msg::Torques>(reader.get(), k, Clock::now() + slice, kPongTopic);
-      const auto t1 = Clock::now();
-      if (k >= o.warmup) rtt_us.push_back(std::chrono::duration<double, std::micro>(t1 - t0).count());
-    } else {
-      const auto m = take<gyrocosim::msg::Measurement>(reader.get(), k, Clock::now() + slice, kPingTopic);
-      gyrocosim::msg::Torques t;
-      t.step(k);
-      t.t_ns(m.t_ns());
-      t.m_zeta(m.beta());
-      t.m_xstar(m.gamma());
-      t.m_z(m.psi_plus_alpha());
-      t.m_y1(0.0);
-      write(writer.get(), &t, kPongTopic, k);
+      gyrocosim::msg::Measurement m = make_ping(0);
+      sent_at = Clock::now();
+      write(writer.get(), &m, kPingTopic, 0);
+    }
+    loop.wait(o.timeout_s + 1e-4 * static_cast<double>(total));
+  } else {
+    for (std::int64_t k = 0; k < total; ++k) {
+      if (ping) {
+        gyrocosim::msg::Measurement m = make_ping(k);
+        const auto t0 = Clock::now();
+        write(writer.get(), &m, kPingTopic, k);
+        take<gyrocosim::msg::Torques>(reader.get(), &arrivals, o.wait, k, Clock::now() + timeout, kPongTopic);
+        const auto t1 = Clock::now();
+        if (k >= o.warmup) rtt_us.push_back(std::chrono::duration<double, std::micro>(t1 - t0).count());
+      } else {
+        const auto m =
+            take<gyrocosim::msg::Measurement>(reader.get(), &arrivals, o.wait, k, Clock::now() + timeout, kPingTopic);
+        gyrocosim::msg::Torques t = make_pong(m);
+        write(writer.get(), &t, kPongTopic, k);
+      }
     }
   }
   const double wall_s = std::chrono::duration<double>(Clock::now() - wall0).count();
@@ -266,9 +414,9 @@ int run(const Options& o) {
   std::snprintf(line, sizeof line,
                 "{\"samples\": %ld, \"warmup\": %ld, \"p50_us\": %.3f, \"p90_us\": %.3f, \"p99_us\": %.3f, "
                 "\"p999_us\": %.3f, \"min_us\": %.3f, \"mean_us\": %.3f, \"max_us\": %.3f, \"wall_s\": %.3f, "
-                "\"ping_cpu_s\": %.3f}",
+                "\"ping_cpu_s\": %.3f, \"wait\": \"%s\"}",
                 o.samples, o.warmup, percentile(sorted, 0.50), percentile(sorted, 0.90), percentile(sorted, 0.99),
-                percentile(sorted, 0.999), sorted.front(), mean, sorted.back(), wall_s, cpu_s);
+                percentile(sorted, 0.999), sorted.front(), mean, sorted.back(), wall_s, cpu_s, o.wait.c_str());
   std::printf("gyro-bench-pingpong: %ld round trips: p50 %.1f us, p99 %.1f us (min %.1f, mean %.1f, max %.1f)\n",
               o.samples, percentile(sorted, 0.50), percentile(sorted, 0.99), sorted.front(), mean, sorted.back());
   if (!o.out.empty()) {
@@ -289,7 +437,7 @@ int main(int argc, char** argv) {
   } catch (const std::invalid_argument& e) {
     std::cerr << "gyro-bench-pingpong: " << e.what()
               << "\nusage: gyro-bench-pingpong --role ping|pong --domain N [--samples M] [--warmup W]"
-                 " [--profile FILE] [--timeout S] [--out FILE.json]\n";
+                 " [--profile FILE] [--timeout S] [--wait slice|spin|listener|inline] [--out FILE.json]\n";
     return 2;
   }
   try {

@@ -98,4 +98,14 @@ void check_fields(const char* topic, std::int64_t step, const Field* fields, std
   }
 }
 
+void report_corruption(const char* topic, const Corruption& c) {
+  std::cerr << "TEST ONLY (" << kCorruptVariable << "): sending a corrupted sample of topic '" << topic
+            << "' at step " << c.step << ": " << c.field << " = ";
+  if (c.field == "step" || c.field == "run_id") {
+    std::cerr << c.header << "\n";
+  } else {
+    std::cerr << c.value << "\n";
+  }
+}
+
 }  // namespace gyrocosim::dds

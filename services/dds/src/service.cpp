@@ -74,6 +74,7 @@ std::string usage(const std::string& program, bool logger) {
   std::string text = "usage: " + program + " SCENARIO.yaml [--domain N] [--run-id ID] [--peer-timeout S]"
                      " [--profile FILE]";
   if (logger) text += " --out DIR [--progress]";
+  text += "\n       " + program + " SCENARIO.yaml --check   (validate the scenario file and exit)";
   return text;
 }
 
@@ -93,6 +94,8 @@ Options parse_options(int argc, char** argv, bool logger) {
       options.out_dir = value_of(argc, argv, i);
     } else if (logger && arg == "--progress") {
       options.progress = true;
+    } else if (arg == "--check") {
+      options.check = true;
     } else if (!arg.empty() && arg[0] == '-') {
       throw std::invalid_argument("unknown option " + arg);
     } else if (options.scenario_path.empty()) {
@@ -102,7 +105,7 @@ Options parse_options(int argc, char** argv, bool logger) {
     }
   }
   if (options.scenario_path.empty()) throw std::invalid_argument("no scenario file given");
-  if (logger && options.out_dir.empty()) throw std::invalid_argument("--out DIR is required");
+  if (logger && options.out_dir.empty() && !options.check) throw std::invalid_argument("--out DIR is required");
   return options;
 }
 
@@ -121,6 +124,11 @@ int service_main(int argc, char** argv, msg::Role role, const char* program, con
   } catch (const config::ConfigError& e) {
     std::cerr << program << ": " << e.what() << "\n";
     return kExitFailed;
+  }
+  if (options.check) {
+    std::cout << program << ": " << options.scenario_path << ": scenario '" << scenario.name << "' is valid ("
+              << scenario.cosim.steps << " steps)\n";
+    return 0;
   }
   install_signal_handlers();
 
@@ -144,20 +152,27 @@ int service_main(int argc, char** argv, msg::Role role, const char* program, con
     return kExitFailed;
   }
 
+  // What this service had done, added to its own message (the reason passed on to the
+  // peers stays unchanged, so that every service quotes the first failure as it was).
+  auto progress = [&session]() {
+    const std::int64_t done = session->last_done();
+    return done >= 0 ? " (this service completed every step up to " + std::to_string(done) + ")"
+                     : std::string(" (this service completed no step)");
+  };
   try {
     ServiceContext context{scenario, options, *session};
     body(context);
     return 0;
   } catch (const PeerError& e) {
-    std::cerr << program << ": stopped: " << e.what() << "\n";
+    std::cerr << program << ": stopped: " << e.what() << progress() << "\n";
     session->announce_failure(e.what(), true);
     return kExitPeerFailed;
   } catch (const Interrupted& e) {
-    std::cerr << program << ": " << e.what() << "\n";
+    std::cerr << program << ": " << e.what() << progress() << "\n";
     session->announce_failure(std::string(program) + ": " + e.what(), false);
     return 128 + e.signal_number();
   } catch (const std::exception& e) {
-    std::cerr << program << ": " << e.what() << "\n";
+    std::cerr << program << ": " << e.what() << progress() << "\n";
     session->announce_failure(std::string(program) + ": " + e.what(), false);
     return kExitFailed;
   }

@@ -181,9 +181,13 @@ void Session::take_status() {
                                std::to_string(kProtocolVersion) + ": rebuild all services from one source");
     }
     if (status.run_id() != config_.run_id) {
+      // Another co-simulation on this domain. Its endpoints match this run's (same topics),
+      // so it could not be ignored safely: a reader that never takes would in the end
+      // block this run's reliable writers. Runs are isolated by domain: fail safe.
       throw std::runtime_error("refused service " + who + ": it belongs to run " + hex(status.run_id()) +
-                               ", this service to run " + hex(config_.run_id) +
-                               " (start all four with the same --run-id, or use another --domain)");
+                               ", this service to run " + hex(config_.run_id) + " on domain " +
+                               std::to_string(config_.domain) +
+                               " (start all four with the same --run-id; give each run its own --domain)");
     }
     if (status.scenario_hash() != config_.scenario_hash) {
       throw std::runtime_error("refused service " + who + ": it read a different scenario (hash " +
@@ -250,7 +254,9 @@ void Session::check_lost() {
     }
     const std::int64_t received = last_step_from_[it->role];
     if (received >= 0) text << "; last step received from it: " << received;
-    if (logger_step_ >= 0) text << "; the logger reported every step up to " << logger_step_ << " written";
+    // The last step of the run known to be complete: all its samples recorded.
+    const std::int64_t recorded = config_.role == msg::ROLE_LOGGER ? last_done_ : logger_step_;
+    if (recorded >= 0) text << "; the logger has recorded every step up to " << recorded;
     throw PeerError(text.str());
   }
 }
@@ -268,6 +274,7 @@ void Session::poll() {
 }
 
 void Session::idle() {
+  on_idle();
   status_reader_->wait_for_unread_message(
       eprosima::fastrtps::Duration_t(0, static_cast<std::uint32_t>(kWaitSlice.count() * 1000000)));
   poll();

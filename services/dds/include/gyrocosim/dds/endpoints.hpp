@@ -5,7 +5,9 @@
 // (they are deleted first).
 #include <cmath>
 #include <cstdint>
+#include <optional>
 #include <string>
+#include <vector>
 
 #include <fastdds/dds/publisher/DataWriter.hpp>
 #include <fastdds/dds/subscriber/DataReader.hpp>
@@ -14,6 +16,7 @@
 #include "gyrocosim/dds/error.hpp"
 #include "gyrocosim/dds/qos.hpp"
 #include "gyrocosim/dds/session.hpp"
+#include "gyrocosim/dds/test_hooks.hpp"
 #include "gyrocosim/dds/topics.hpp"
 
 namespace gyrocosim::dds {
@@ -31,6 +34,7 @@ std::string reader_unmatched(eprosima::fastdds::dds::DataReader* reader, const c
 void check_header(const char* topic, std::uint64_t run_id, std::int64_t step, std::int64_t t_ns,
                   const SessionConfig& config, std::int64_t expected_step);
 void check_fields(const char* topic, std::int64_t step, const Field* fields, std::size_t count, bool sending);
+void report_corruption(const char* topic, const Corruption& corruption);
 
 template <class Msg>
 class Writer : public Endpoint {
@@ -41,6 +45,7 @@ class Writer : public Endpoint {
   Writer(Session& session, int expected_readers)
       : session_(session),
         expected_readers_(expected_readers),
+        corruption_(corruption_for(Traits::label, field_names())),
         writer_(create_data_writer(session, Traits::name, eprosima::fastdds::dds::TypeSupport(
                                                               new typename Traits::PubSubType()))) {
     session_.add(this);
@@ -60,6 +65,7 @@ class Writer : public Endpoint {
     sample.t_ns(step * config.dt_ns);
     const auto fields = Traits::fields(sample);
     check_fields(Traits::name, step, fields.data(), fields.size(), true);
+    if (corruption_ && corruption_->step == step) corrupt(sample);
     session_.keep_alive();
     if (!writer_->write(&sample)) {
       throw DdsError(std::string("writing step ") + std::to_string(step) + " on topic '" + Traits::name +
@@ -73,8 +79,27 @@ class Writer : public Endpoint {
   }
 
  private:
+  static std::vector<std::string> field_names() {
+    std::vector<std::string> names;
+    for (const Field& f : Traits::fields(Msg())) names.emplace_back(f.first);
+    return names;
+  }
+  // TEST ONLY (GYROCOSIM_TEST_CORRUPT, test_hooks.hpp).
+  void corrupt(Msg& sample) {
+    const Corruption& c = *corruption_;
+    if (c.field == "step") {
+      sample.step(static_cast<std::int64_t>(c.header));
+    } else if (c.field == "run_id") {
+      sample.run_id(c.header);
+    } else {
+      Traits::set(sample, c.field, c.value);
+    }
+    report_corruption(Traits::name, c);
+  }
+
   Session& session_;
   int expected_readers_;
+  std::optional<Corruption> corruption_;
   eprosima::fastdds::dds::DataWriter* writer_;
 };
 
@@ -115,6 +140,7 @@ class Reader : public Endpoint {
       }
       if (rc != ReturnCode::RETCODE_NO_DATA) check(rc, std::string("taking a sample of topic '") + Traits::name + "'");
       session_.poll();
+      session_.on_idle();
       reader_->wait_for_unread_message(eprosima::fastrtps::Duration_t(
           0, static_cast<std::uint32_t>(std::chrono::nanoseconds(kWaitSlice).count())));
     }

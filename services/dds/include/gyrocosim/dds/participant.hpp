@@ -3,7 +3,9 @@
 // topics. Writers and readers are owned by Writer<>/Reader<> (endpoints.hpp), which are
 // declared after the participant and so deleted before it; the destructor deletes what
 // is left (topics, publisher, subscriber) and then the participant, in that order.
+#include <cstdint>
 #include <map>
+#include <memory>
 #include <string>
 
 #include <fastdds/dds/domain/DomainParticipant.hpp>
@@ -21,10 +23,18 @@ inline constexpr const char* kDataReaderProfile = "gyrocosim_data_reader";
 inline constexpr const char* kStatusWriterProfile = "gyrocosim_status_writer";
 inline constexpr const char* kStatusReaderProfile = "gyrocosim_status_reader";
 
+// TEST ONLY (tests/integration/packet_loss.sh): GYROCOSIM_TEST_DROP_PERCENT=P (0..100)
+// replaces the profile's transports by Fast DDS's lossy test transport, UDPv4 on
+// 127.0.0.1 dropping P % of the DATA submessages of user and status writers (discovery
+// is not dropped); shared memory and the builtin transports are off.
+inline constexpr const char* kDropPercentVariable = "GYROCOSIM_TEST_DROP_PERCENT";
+
 // Loads `profile_file` (if not empty) into the participant factory and checks that the
 // participant profile exists; otherwise the profiles must come from the file named by
 // FASTRTPS_DEFAULT_PROFILES_FILE (set by deploy/launch/*.sh). Throws DdsError.
 void load_profiles(const std::string& profile_file);
+
+struct LossyTransportStats;
 
 class Participant {
  public:
@@ -43,10 +53,12 @@ class Participant {
 
  private:
   int domain_ = 0;
+  std::string name_;
   eprosima::fastdds::dds::DomainParticipant* participant_ = nullptr;
   eprosima::fastdds::dds::Publisher* publisher_ = nullptr;
   eprosima::fastdds::dds::Subscriber* subscriber_ = nullptr;
   std::map<std::string, eprosima::fastdds::dds::Topic*> topics_;
+  std::shared_ptr<LossyTransportStats> lossy_;  // set when GYROCOSIM_TEST_DROP_PERCENT is used
 };
 
 }  // namespace gyrocosim::dds

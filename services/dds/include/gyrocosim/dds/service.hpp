@@ -25,6 +25,7 @@ struct Options {
   std::string profile;                   // default: FASTRTPS_DEFAULT_PROFILES_FILE
   std::string out_dir;                   // logger only
   bool progress = false;                 // logger only
+  bool check = false;                    // --check: validate the scenario, exit 0 or 1, no DDS
 };
 
 // Throws std::invalid_argument naming the bad option or value.

@@ -21,9 +21,14 @@
 //           waits, takes and writes; lease cosim.liveliness_timeout) or leaves before FINISHED
 //           is lost. Either stops every other service (PeerError), which announces
 //           STOPPED passing the first failure on unchanged.
+// intruders a second instance of a role refuses to join a run that has one (and the
+//           run ignores it and goes on). A service of another run id on the domain stops
+//           the run with an error naming both runs (fail safe: its endpoints match this
+//           run's; runs are isolated by domain). Every sample's run id is checked too.
 #include <atomic>
 #include <chrono>
 #include <cstdint>
+#include <functional>
 #include <memory>
 #include <mutex>
 #include <string>
@@ -98,10 +103,16 @@ class Session {
   std::chrono::steady_clock::time_point started_at() const { return started_at_; }
 
   // Reads the status topic; throws PeerError if a peer failed or was lost, Interrupted
-  // on a signal, std::runtime_error on a sample from another run or protocol version.
+  // on a signal, std::runtime_error on another run, protocol version or scenario.
   void poll();
   // Sleeps at most one slice on the status topic, then poll().
   void idle();
+  // Called whenever this service is about to wait for a sample or a peer (the logger
+  // flushes its files then: an idle logger has everything it received on disk).
+  void set_idle_hook(std::function<void()> hook) { idle_hook_ = std::move(hook); }
+  void on_idle() {
+    if (idle_hook_) idle_hook_();
+  }
   // Asserts this service's liveliness if a quarter of the lease has passed: called by
   // poll() and by every take and write, so that a service loses it only when its main
   // thread stops (killed, stopped or hung), never while it works.
@@ -158,7 +169,8 @@ class Session {
   eprosima::fastdds::dds::DataReader* status_reader_ = nullptr;
   std::vector<Endpoint*> endpoints_;
   std::vector<Peer> peers_;
-  std::vector<std::string> ignored_;  // second instances that tried to join the running run
+  std::vector<std::string> ignored_;     // second instances that tried to join the running run
+  std::function<void()> idle_hook_;
   std::int64_t logger_step_ = -1;
   std::int64_t last_done_ = -1;
   std::int64_t last_step_from_[4] = {-1, -1, -1, -1};

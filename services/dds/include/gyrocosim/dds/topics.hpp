@@ -3,6 +3,7 @@
 // the conversions between the generated IDL classes and the model's value types.
 #include <array>
 #include <cstdint>
+#include <string>
 #include <utility>
 
 #include "gyrocosim_topics.h"
@@ -26,6 +27,15 @@ struct TopicTraits<msg::Vehicle> {
     return {{{"lat", m.lat()}, {"lon", m.lon()}, {"vn", m.vn()}, {"ve", m.ve()},
              {"course", m.course()}, {"speed", m.speed()}}};
   }
+  // Test only (GYROCOSIM_TEST_CORRUPT): sets the data field of that name.
+  static void set(msg::Vehicle& m, const std::string& field, double v) {
+    if (field == "lat") m.lat(v);
+    else if (field == "lon") m.lon(v);
+    else if (field == "vn") m.vn(v);
+    else if (field == "ve") m.ve(v);
+    else if (field == "course") m.course(v);
+    else if (field == "speed") m.speed(v);
+  }
 };
 
 template <>
@@ -36,6 +46,11 @@ struct TopicTraits<msg::Instruments> {
   static constexpr msg::Role producer = msg::ROLE_TRAJECTORY;
   static std::array<Field, 2> fields(const msg::Instruments& m) {
     return {{{"speed", m.speed()}, {"lat", m.lat()}}};
+  }
+  // Test only (GYROCOSIM_TEST_CORRUPT): sets the data field of that name.
+  static void set(msg::Instruments& m, const std::string& field, double v) {
+    if (field == "speed") m.speed(v);
+    else if (field == "lat") m.lat(v);
   }
 };
 
@@ -48,6 +63,12 @@ struct TopicTraits<msg::Measurement> {
   static std::array<Field, 3> fields(const msg::Measurement& m) {
     return {{{"beta", m.beta()}, {"gamma", m.gamma()}, {"psi_plus_alpha", m.psi_plus_alpha()}}};
   }
+  // Test only (GYROCOSIM_TEST_CORRUPT): sets the data field of that name.
+  static void set(msg::Measurement& m, const std::string& field, double v) {
+    if (field == "beta") m.beta(v);
+    else if (field == "gamma") m.gamma(v);
+    else if (field == "psi_plus_alpha") m.psi_plus_alpha(v);
+  }
 };
 
 template <>
@@ -59,6 +80,13 @@ struct TopicTraits<msg::Truth> {
   static std::array<Field, 4> fields(const msg::Truth& m) {
     return {{{"alpha", m.alpha()}, {"beta", m.beta()}, {"gamma", m.gamma()}, {"delta", m.delta()}}};
   }
+  // Test only (GYROCOSIM_TEST_CORRUPT): sets the data field of that name.
+  static void set(msg::Truth& m, const std::string& field, double v) {
+    if (field == "alpha") m.alpha(v);
+    else if (field == "beta") m.beta(v);
+    else if (field == "gamma") m.gamma(v);
+    else if (field == "delta") m.delta(v);
+  }
 };
 
 template <>
@@ -69,6 +97,13 @@ struct TopicTraits<msg::Torques> {
   static constexpr msg::Role producer = msg::ROLE_CORRECTION;
   static std::array<Field, 4> fields(const msg::Torques& m) {
     return {{{"m_zeta", m.m_zeta()}, {"m_xstar", m.m_xstar()}, {"m_z", m.m_z()}, {"m_y1", m.m_y1()}}};
+  }
+  // Test only (GYROCOSIM_TEST_CORRUPT): sets the data field of that name.
+  static void set(msg::Torques& m, const std::string& field, double v) {
+    if (field == "m_zeta") m.m_zeta(v);
+    else if (field == "m_xstar") m.m_xstar(v);
+    else if (field == "m_z") m.m_z(v);
+    else if (field == "m_y1") m.m_y1(v);
   }
 };
 

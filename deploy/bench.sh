@@ -1,0 +1,318 @@
+#!/usr/bin/env bash
+# The performance benchmark (issue 6), in one run on this machine:
+#   deploy/bench.sh [--steps N] [--out FILE] [--quick] [--domain D] [--rtt-samples M]
+#  1. the transport's limit: a Fast DDS ping-pong (gyro-bench-pingpong) between two
+#     processes with the services' XML profile, types and waiting scheme (domain D);
+#  2. the in-process kernels with Google Benchmark (gyro-bench-kernels): the plant's
+#     advance() per step, the law's torques() per call, CSV formatting and writing;
+#  3. the distributed co-simulation of tests/bench/scenarios/voyage-3h.yaml (N steps at
+#     dt = 0.1 s, default 108,000) started through deploy/launch/<service>.sh (domain
+#     D + 1), each service under gyro-bench-rusage (CPU time, peak RSS); its files are
+#     compared with gyro-sim's. The time per lockstep step comes from the plant: its
+#     GYROCOSIM_STEP_TIMES file if it writes one, else a perf uprobe on the CVode call it
+#     makes once per step (a second run; needs root and perf), else only wall / steps;
+#  4. gyro-sim on the same scenario and on deploy/scenarios/default.yaml (median of
+#     several runs), and on 10^4, 10^5, 10^6 steps (time and peak RSS: linear, flat).
+# Prints a table and writes FILE (default build/bench/bench.json; the work files go
+# beside it, in bench-work/). --quick: 10,000 steps, 2,000 round trips, short kernel
+# runs and 10^3..10^5 steps scaling, for CI (well under a minute).
+# GYROCOSIM_BIN_DIR=dir uses the programs there and skips the build (else: build/, Release).
+# Leaves no process, no perf probe and no Fast DDS shared-memory file behind.
+set -euo pipefail
+
+here="$(cd "$(dirname "${BASH_SOURCE[0]}")" && pwd)"
+repo="$(cd "$here/.." && pwd)"
+bench_src="$repo/tests/bench"
+base_scenario="$bench_src/scenarios/voyage-3h.yaml"
+report="$bench_src/bench_report.py"
+
+die() { echo "bench.sh: $*" >&2; exit 1; }
+usage() {
+  echo "usage: deploy/bench.sh [--steps N] [--out FILE] [--quick] [--domain D] [--rtt-samples M]" >&2
+  exit 1
+}
+
+steps="" out="" quick=0 domain=140 rtt_samples=""
+while [ $# -gt 0 ]; do
+  case "$1" in
+    --steps) [ $# -ge 2 ] || usage; steps="$2"; shift 2 ;;
+    --out) [ $# -ge 2 ] || usage; out="$2"; shift 2 ;;
+    --quick) quick=1; shift ;;
+    --domain) [ $# -ge 2 ] || usage; domain="$2"; shift 2 ;;
+    --rtt-samples) [ $# -ge 2 ] || usage; rtt_samples="$2"; shift 2 ;;
+    -h|--help) usage ;;
+    *) echo "bench.sh: unknown argument $1" >&2; usage ;;
+  esac
+done
+if [ "$quick" = 1 ]; then
+  steps="${steps:-10000}" rtt_samples="${rtt_samples:-2000}" rtt_warmup=500
+  kernel_args=(--benchmark_min_time=0.02 --benchmark_repetitions=1)
+  local_repeats=1 scaling=(1000 10000 100000)
+else
+  steps="${steps:-108000}" rtt_samples="${rtt_samples:-20000}" rtt_warmup=2000
+  kernel_args=(--benchmark_min_time=0.3 --benchmark_repetitions=5 --benchmark_report_aggregates_only=true)
+  local_repeats=5 scaling=(10000 100000 1000000)
+fi
+[[ "$steps" =~ ^[0-9]+$ ]] && [ "$steps" -ge 100 ] || die "--steps $steps: expected an integer >= 100"
+[[ "$rtt_samples" =~ ^[0-9]+$ ]] && [ "$rtt_samples" -ge 10 ] || die "--rtt-samples $rtt_samples: expected an integer >= 10"
+[[ "$domain" =~ ^[0-9]+$ ]] && [ "$domain" -le 231 ] || die "--domain $domain: expected an integer in [0, 231] (uses D and D + 1)"
+ping_domain="$domain" cosim_domain=$((domain + 1))
+
+"$here/setup.sh"
+
+# --- build -----------------------------------------------------------------------------
+targets=(gyro-sim gyro-trajectory gyro-plant gyro-correction gyro-logger
+         gyro-bench-pingpong gyro-bench-rusage gyro-bench-kernels)
+if [ -n "${GYROCOSIM_BIN_DIR:-}" ]; then
+  bin="$(cd "$GYROCOSIM_BIN_DIR" && pwd)"
+  default_out="$(dirname "$bin")/bench/bench.json"
+else
+  build="$repo/build"
+  bin="$build/bin"
+  default_out="$build/bench/bench.json"
+  mkdir -p "$build"
+  echo "bench.sh: building in $build (log: $build/bench-build.log)"
+  if ! { [ -f "$build/CMakeCache.txt" ] || cmake -S "$repo" -B "$build" -DCMAKE_BUILD_TYPE=Release; } \
+         > "$build/bench-build.log" 2>&1 ||
+     ! cmake --build "$build" -j2 --target "${targets[@]}" >> "$build/bench-build.log" 2>&1; then
+    tail -n 30 "$build/bench-build.log" >&2
+    die "the build failed (see $build/bench-build.log)"
+  fi
+fi
+for t in "${targets[@]}"; do
+  [ -x "$bin/$t" ] || die "$bin/$t not found (gyro-bench-kernels needs Google Benchmark: libbenchmark-dev)"
+done
+export GYROCOSIM_BIN_DIR="$bin" GYROCOSIM_PROFILE=local
+profile="$repo/deploy/profiles/local.xml"
+
+out="${out:-$default_out}"
+mkdir -p "$(dirname "$out")"
+out="$(cd "$(dirname "$out")" && pwd)/$(basename "$out")"
+work="$(dirname "$out")/bench-work"
+rm -rf "$work"
+mkdir -p "$work"
+log="$work/bench.log"
+
+# --- clean-up: our processes, our perf probe, shared-memory files ------------------------
+pids=()
+probe=""
+shm_before="$work/shm-before"
+ls /dev/shm > "$shm_before" 2>/dev/null || true
+source "$here/launch/shm.sh"
+
+stop_pids() {
+  local p t
+  for p in "${pids[@]}"; do kill -TERM "$p" 2>/dev/null || true; done
+  for t in $(seq 50); do
+    local any=0
+    for p in "${pids[@]}"; do kill -0 "$p" 2>/dev/null && any=1; done
+    [ "$any" = 0 ] && break
+    sleep 0.1
+  done
+  for p in "${pids[@]}"; do kill -KILL "$p" 2>/dev/null || true; done
+  for p in "${pids[@]}"; do wait "$p" 2>/dev/null || true; done
+  pids=()
+}
+# The /dev/shm files this run created that nobody uses any more.
+shm_new_unused() {
+  local in_use f
+  in_use="$(shm_in_use)"
+  for f in /dev/shm/*; do
+    [ -e "$f" ] || continue
+    grep -qxF "$(basename "$f")" "$shm_before" && continue
+    grep -qxF "$f" <<< "$in_use" || echo "$f"
+  done
+}
+cleanup() {
+  local status=$?
+  trap - EXIT INT TERM
+  stop_pids
+  [ -z "$probe" ] || perf probe -q -d "$probe" > /dev/null 2>&1 || true
+  fastdds shm clean > /dev/null 2>&1 || true
+  local left
+  left="$(shm_new_unused)"
+  if [ -n "$left" ]; then
+    echo "bench.sh: removing shared-memory files left behind: $left" >&2
+    rm -f $left
+  fi
+  exit "$status"
+}
+trap cleanup EXIT
+trap 'echo "bench.sh: interrupted" >&2; exit 130' INT TERM
+
+# run_bg LOG CMD...: starts CMD in the background, remembers its pid in $last_pid.
+run_bg() {
+  local logfile="$1"
+  shift
+  "$@" > "$logfile" 2>&1 &
+  last_pid=$!
+  pids+=("$last_pid")
+}
+# wait_all TIMEOUT_S NAME=PID...: waits for every process; fails (and sets $why) naming
+# the first that failed, or the timeout. Not in a subshell: `wait` needs the parent.
+why=""
+wait_all() {
+  local timeout="$1" deadline entry name pid c failed=""
+  shift
+  why=""
+  deadline=$((SECONDS + timeout))
+  local -A done_code=()
+  while :; do
+    local running=0
+    for entry in "$@"; do
+      name="${entry%%=*}" pid="${entry#*=}"
+      [ -n "${done_code[$name]:-}" ] && continue
+      if kill -0 "$pid" 2>/dev/null && ! grep -q '^State:.Z' "/proc/$pid/status" 2>/dev/null; then
+        running=1
+        continue
+      fi
+      c=0
+      wait "$pid" || c=$?
+      done_code[$name]=$c
+      [ "$c" -ne 0 ] && [ -z "$failed" ] && failed="$name (exit $c)"
+    done
+    [ -n "$failed" ] && { why="$failed"; return 1; }
+    [ "$running" = 0 ] && return 0
+    if [ "$SECONDS" -ge "$deadline" ]; then
+      why="timeout after ${timeout} s"
+      return 1
+    fi
+    sleep 0.2
+  done
+}
+
+scenario="$work/bench-voyage-$steps.yaml"
+python3 "$report" scenario "$base_scenario" "$steps" "$scenario"
+commit="$(git -C "$repo" rev-parse --short HEAD 2>/dev/null || echo unknown)"
+if [ -n "$(git -C "$repo" status --porcelain 2>/dev/null | head -n 1)" ]; then commit="$commit+dirty"; fi
+python3 - "$work/meta.json" "$scenario" "$quick" "$commit" <<'PY'
+import json, os, sys
+load = open("/proc/loadavg").read().split()[:3]
+json.dump({"scenario": os.path.basename(sys.argv[2]), "quick": sys.argv[3] == "1", "commit": sys.argv[4],
+           "loadavg_at_start": [float(x) for x in load]}, open(sys.argv[1], "w"))
+PY
+echo "bench.sh: $steps steps, work files in $work (load average at start: $(cut -d' ' -f1-3 /proc/loadavg))"
+
+# --- 1. the DDS ping-pong ----------------------------------------------------------------
+echo "bench.sh: [1/4] Fast DDS ping-pong, $rtt_samples round trips (domain $ping_domain)"
+pp=(--domain "$ping_domain" --samples "$rtt_samples" --warmup "$rtt_warmup" --profile "$profile")
+run_bg "$work/pong.log" "$bin/gyro-bench-rusage" --out "$work/pingpong.pong.rusage.json" -- \
+  "$bin/gyro-bench-pingpong" --role pong "${pp[@]}"
+pong_pid=$last_pid
+run_bg "$work/ping.log" "$bin/gyro-bench-rusage" --out "$work/pingpong.ping.rusage.json" -- \
+  "$bin/gyro-bench-pingpong" --role ping "${pp[@]}" --out "$work/pingpong.json"
+ping_pid=$last_pid
+if ! wait_all 300 ping="$ping_pid" pong="$pong_pid"; then
+  tail -n 5 "$work/ping.log" "$work/pong.log" >&2
+  die "the ping-pong failed: $why"
+fi
+pids=()
+cat "$work/ping.log"
+
+# --- 2. the kernels --------------------------------------------------------------------
+echo "bench.sh: [2/4] in-process kernels (Google Benchmark)"
+"$bin/gyro-bench-kernels" "${kernel_args[@]}" --benchmark_out="$work/kernels.json" \
+  --benchmark_out_format=json > "$work/kernels.log" 2>&1 || { cat "$work/kernels.log" >&2; die "gyro-bench-kernels failed"; }
+grep -E '^BM_' "$work/kernels.log" | sed 's/^/  /'
+
+# --- 3. the distributed co-simulation -----------------------------------------------------
+# cosim_run TAG STEP_TIMES_FILE [PROBE_EVENT]: one distributed run into $work/TAG. The
+# plant starts first so that perf can attach to it (-p; following it from its launch
+# through fork and exec loses the uprobe now and then) before the handshake lets it step.
+cosim_run() {
+  local tag="$1" step_file="$2" event="${3:-}"
+  local dir="$work/$tag" run_id s entries=() plant_pid="" i
+  mkdir -p "$dir/logs"
+  run_id="$(od -An -N8 -tu8 /dev/urandom | tr -d ' ')"
+  local common=("$scenario" --domain "$cosim_domain" --run-id "$run_id")
+  for s in plant logger correction trajectory; do
+    local extra=()
+    [ "$s" = logger ] && extra=(--out "$dir/run")
+    run_bg "$dir/logs/$s.log" env GYROCOSIM_STEP_TIMES="$step_file" \
+      "$bin/gyro-bench-rusage" --out "$dir/$s.rusage.json" -- "$here/launch/$s.sh" "${common[@]}" "${extra[@]}"
+    entries+=("$s=$last_pid")
+    if [ "$s" = plant ] && [ -n "$event" ]; then
+      for i in $(seq 100); do
+        plant_pid="$(pgrep -P "$last_pid" -x gyro-plant || true)"
+        [ -n "$plant_pid" ] && break
+        sleep 0.05
+      done
+      [ -n "$plant_pid" ] || { stop_pids; die "gyro-plant did not start (see $dir/logs/plant.log)"; }
+      run_bg "$dir/logs/perf.log" perf record -q -m 1024 -e "$event" -o "$dir/plant.perf" -p "$plant_pid"
+      entries+=("perf=$last_pid")
+      sleep 0.5
+    fi
+  done
+  # Generous: start-up plus 5 ms per step (this machine does about 0.3 ms).
+  if ! wait_all $((120 + steps / 200)) "${entries[@]}"; then
+    stop_pids
+    for s in logger plant correction trajectory; do
+      echo "--- $s:" >&2
+      tail -n 5 "$dir/logs/$s.log" | tr '\r' '\n' | grep -v '^t = ' >&2 || true
+    done
+    die "the distributed run ($tag) failed: $why"
+  fi
+  pids=()
+}
+
+echo "bench.sh: [3/4] distributed co-simulation, $steps steps (domain $cosim_domain)"
+cosim_run cosim "$work/cosim/step-times.txt"
+cp "$work/cosim/run/summary.json" "$work/cosim.summary.json"
+for s in trajectory plant correction logger; do cp "$work/cosim/$s.rusage.json" "$work/cosim.$s.rusage.json"; done
+python3 -c "import json,sys; s=json.load(open(sys.argv[1])); print(f\"  {s['steps']} steps in {s['wall_s']:.2f} s: {s['steps']/s['wall_s']:.0f} steps/s, real-time factor {s['real_time_factor']:.0f}\")" \
+  "$work/cosim.summary.json"
+
+if [ -s "$work/cosim/step-times.txt" ]; then
+  python3 "$report" step-times "$work/cosim/step-times.txt" "gyro-plant GYROCOSIM_STEP_TIMES" "$work/cosim.steps.json"
+elif [ "$(id -u)" = 0 ] && command -v perf > /dev/null 2>&1; then
+  # The plant calls CVode exactly once per step: a uprobe on it timestamps every step.
+  cvode_lib="$(ldd "$bin/gyro-plant" | awk '/libsundials_cvode/ {print $3}')"
+  probe="gyrocosim_bench:step_$$"
+  if [ -n "$cvode_lib" ] && perf probe -q -x "$cvode_lib" --add "gyrocosim_bench:step_$$=CVode" > "$work/probe.log" 2>&1; then
+    echo "bench.sh:       per-step timing: a second run with a perf uprobe on CVode in gyro-plant"
+    cosim_run cosim-probe "" "$probe"
+    perf script -F time --ns -i "$work/cosim-probe/plant.perf" > "$work/cosim-probe/plant.times" 2> /dev/null
+    perf probe -q -d "$probe" > /dev/null 2>&1 || true
+    probe=""
+    python3 "$report" step-times "$work/cosim-probe/plant.times" \
+      "perf uprobe on gyro-plant's CVode call, a second run (adds one trap per step)" "$work/cosim.steps.json"
+    cp "$work/cosim-probe/run/summary.json" "$work/cosim-probe.summary.json"
+  else
+    probe=""
+    echo "bench.sh:       per-step timing unavailable (perf probe failed: $(tail -n 1 "$work/probe.log")): wall / steps only"
+  fi
+else
+  echo "bench.sh:       per-step timing unavailable (gyro-plant writes no GYROCOSIM_STEP_TIMES; perf needs root): wall / steps only"
+fi
+
+# --- 4. gyro-sim ---------------------------------------------------------------------------
+echo "bench.sh: [4/4] gyro-sim: same scenario, default.yaml, scaling ${scaling[*]} steps"
+# local_run TAG SCENARIO: one gyro-sim run into $work/TAG (summary and rusage kept).
+local_run() {
+  local tag="$1" scen="$2"
+  "$bin/gyro-bench-rusage" --out "$work/$tag.rusage.json" -- "$bin/gyro-sim" "$scen" --out "$work/$tag.run" \
+    > "$work/$tag.log" 2>&1 || { cat "$work/$tag.log" >&2; die "gyro-sim failed on $scen"; }
+  cp "$work/$tag.run/summary.json" "$work/$tag.summary.json"
+}
+local_run local.voyage.0 "$scenario"
+equal=true
+for f in truth measurements torques vehicle; do
+  cmp -s "$work/local.voyage.0.run/$f.csv" "$work/cosim/run/$f.csv" || { equal=false; echo "bench.sh: $f.csv differs from gyro-sim's" >&2; }
+done
+echo "$equal" > "$work/cosim.equal.txt"
+rm -rf "$work/cosim/run"/*.csv "$work/cosim-probe/run"/*.csv "$work/local.voyage.0.run"
+for i in $(seq 1 $((local_repeats - 1))); do local_run "local.voyage.$i" "$scenario"; rm -rf "$work/local.voyage.$i.run"; done
+if [ -r "$repo/deploy/scenarios/default.yaml" ]; then
+  for i in $(seq 0 $((local_repeats - 1))); do
+    local_run "local.default.$i" "$repo/deploy/scenarios/default.yaml"
+    rm -rf "$work/local.default.$i.run"
+  done
+fi
+for n in "${scaling[@]}"; do
+  python3 "$report" scenario "$base_scenario" "$n" "$work/scaling-$n.yaml"
+  local_run "scaling.$n" "$work/scaling-$n.yaml"
+  rm -rf "$work/scaling.$n.run"
+done
+
+python3 "$report" assemble "$work" "$out"
+echo "bench.sh: wrote $out"

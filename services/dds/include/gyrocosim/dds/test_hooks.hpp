@@ -1,0 +1,30 @@
+#pragma once
+// TEST ONLY fault injection, so that the receivers' checks can be tested with real
+// processes (tests/integration/bad_samples.sh):
+//   GYROCOSIM_TEST_CORRUPT=LABEL:STEP:FIELD=VALUE
+// makes the service that writes topic LABEL (vehicle, instruments, measurements, truth,
+// torques) send one wrong sample at step STEP, after its own checks: FIELD is one of the
+// topic's data fields (VALUE nan, inf, -inf or a number), or `step` or `run_id` (VALUE an
+// integer: the header stamped instead). Unset in normal use; a malformed value is an error.
+#include <cstdint>
+#include <optional>
+#include <string>
+#include <vector>
+
+namespace gyrocosim::dds {
+
+inline constexpr const char* kCorruptVariable = "GYROCOSIM_TEST_CORRUPT";
+
+struct Corruption {
+  std::int64_t step = 0;
+  std::string field;        // a data field, "step" or "run_id"
+  double value = 0.0;       // a data field's value
+  std::uint64_t header = 0; // the step or run id stamped instead
+};
+
+// What GYROCOSIM_TEST_CORRUPT asks of the writer of topic `label` with these data fields;
+// nothing if it is unset or names another topic. Throws std::invalid_argument naming the
+// variable if it is malformed.
+std::optional<Corruption> corruption_for(const char* label, const std::vector<std::string>& fields);
+
+}  // namespace gyrocosim::dds

@@ -1,0 +1,323 @@
+#!/usr/bin/env python3
+"""deploy/bench.sh's helper (standard library only).
+
+  bench_report.py scenario BASE.yaml STEPS OUT.yaml
+      BASE with cosim.duration set to STEPS steps and its legs repeated until they cover them.
+  bench_report.py step-times FILE METHOD OUT.json
+      Per-step durations from step start times: FILE has one time per line, in nanoseconds
+      (the plant's GYROCOSIM_STEP_TIMES file) or "perf script" lines ending in "<sec>.<frac>:"
+      (a uprobe on the plant's CVode call, once per step); writes p50/p99/mean in us.
+  bench_report.py assemble WORK_DIR OUT.json
+      Reads the pieces bench.sh left in WORK_DIR, writes bench.json and prints the table.
+"""
+import datetime
+import glob
+import json
+import math
+import os
+import platform
+import re
+import subprocess
+import sys
+
+
+def fail(message):
+    print(f"bench_report.py: {message}", file=sys.stderr)
+    sys.exit(1)
+
+
+# --- scenario -------------------------------------------------------------------------
+
+def derive_scenario(base, steps, out):
+    lines = open(base).read().splitlines()
+    cosim = [i for i, l in enumerate(lines) if l.startswith("cosim:")]
+    if len(cosim) != 1:
+        fail(f"{base}: expected one flow-style line 'cosim: {{dt: ..., duration: ...}}'")
+    m = re.search(r"\bdt:\s*([0-9.eE+-]+)", lines[cosim[0]])
+    if not m:
+        fail(f"{base}: no cosim.dt on the cosim line")
+    dt_ns = round(float(m.group(1)) * 1e9)
+    legs_at = [i for i, l in enumerate(lines) if l.strip() == "legs:"]
+    if len(legs_at) != 1:
+        fail(f"{base}: expected one 'legs:' block")
+    first = legs_at[0] + 1
+    last = first
+    while last < len(lines) and lines[last].lstrip().startswith("- {duration:"):
+        last += 1
+    legs = lines[first:last]
+    leg_ns = 0
+    for leg in legs:
+        d = re.search(r"duration:\s*([0-9.eE+-]+)", leg)
+        leg_ns += round(float(d.group(1)) * 1e9)
+    if leg_ns <= 0:
+        fail(f"{base}: the legs have no duration")
+    run_ns = steps * dt_ns
+    repeat = max(1, -(-run_ns // leg_ns))
+    duration_s = run_ns / 1e9
+    cosim_line = re.sub(r"\bduration:\s*[0-9.eE+-]+", f"duration: {duration_s:.10g}", lines[cosim[0]])
+    lines[cosim[0]] = cosim_line
+    text = lines[:first] + legs * repeat + lines[last:]
+    header = [f"# Derived by deploy/bench.sh from {os.path.basename(base)}: {steps} steps, legs x {repeat}."]
+    with open(out, "w") as f:
+        f.write("\n".join(header + text) + "\n")
+
+
+# --- step times -----------------------------------------------------------------------
+
+def percentile(sorted_values, p):
+    i = max(0, math.ceil(p * len(sorted_values)) - 1)
+    return sorted_values[min(i, len(sorted_values) - 1)]
+
+
+def step_times(path, method, out):
+    times = []
+    perf_time = re.compile(r"\s(\d+)\.(\d+):")
+    for line in open(path):
+        line = line.strip()
+        if not line:
+            continue
+        if line.isdigit():
+            times.append(int(line))
+            continue
+        m = perf_time.search(" " + line)
+        if m:
+            frac = m.group(2)
+            times.append(int(m.group(1)) * 10**9 + int(frac.ljust(9, "0")[:9]))
+    if len(times) < 3:
+        fail(f"{path}: fewer than 3 step times ({len(times)})")
+    durations = sorted((b - a) / 1e3 for a, b in zip(times, times[1:]))
+    result = {
+        "method": method,
+        "steps_timed": len(durations),
+        "p50_us": percentile(durations, 0.50),
+        "p90_us": percentile(durations, 0.90),
+        "p99_us": percentile(durations, 0.99),
+        "p999_us": percentile(durations, 0.999),
+        "min_us": durations[0],
+        "max_us": durations[-1],
+        "mean_us": sum(durations) / len(durations),
+    }
+    json.dump(result, open(out, "w"))
+
+
+# --- assemble -------------------------------------------------------------------------
+
+def load(path, required=True):
+    try:
+        with open(path) as f:
+            return json.load(f)
+    except (OSError, ValueError) as e:
+        if required:
+            fail(f"{path}: {e}")
+        return None
+
+
+def median(values):
+    v = sorted(values)
+    n = len(v)
+    return v[n // 2] if n % 2 else 0.5 * (v[n // 2 - 1] + v[n // 2])
+
+
+def machine():
+    model = "unknown"
+    try:
+        for line in open("/proc/cpuinfo"):
+            if line.startswith("model name"):
+                model = line.split(":", 1)[1].strip()
+                break
+    except OSError:
+        pass
+    mem_gb = None
+    try:
+        for line in open("/proc/meminfo"):
+            if line.startswith("MemTotal:"):
+                mem_gb = round(int(line.split()[1]) / 1024 / 1024, 1)
+    except OSError:
+        pass
+
+    def run(*cmd):
+        try:
+            return subprocess.run(cmd, capture_output=True, text=True, timeout=10).stdout.strip()
+        except (OSError, subprocess.SubprocessError):
+            return ""
+
+    return {
+        "cpu_model": model,
+        "cores": os.cpu_count(),
+        "memory_gb": mem_gb,
+        "kernel": platform.release(),
+        "os": run("sh", "-c", ". /etc/os-release && echo \"$PRETTY_NAME\"") or platform.platform(),
+        "fastdds": run("dpkg-query", "-W", "-f=${Version}", "libfastrtps-dev") or None,
+        "compiler": (run("c++", "--version").splitlines() or [""])[0] or None,
+        "date": datetime.datetime.now(datetime.timezone.utc).strftime("%Y-%m-%dT%H:%M:%SZ"),
+    }
+
+
+def kernel_figures(path):
+    """Median real time of each Google Benchmark (aggregate 'median' when repeated)."""
+    data = load(path)
+    by_name = {}
+    for b in data.get("benchmarks", []):
+        name = b.get("run_name", b["name"])
+        agg = b.get("aggregate_name")
+        if agg not in (None, "median"):
+            continue
+        if agg is None and name in by_name and by_name[name].get("aggregate_name") == "median":
+            continue
+        by_name[name] = b
+    return by_name
+
+
+def to_unit(b, unit):
+    scale = {"ns": 1.0, "us": 1e3, "ms": 1e6, "s": 1e9}
+    return b["real_time"] * scale[b.get("time_unit", "ns")] / scale[unit]
+
+
+def assemble(work, out):
+    meta = load(os.path.join(work, "meta.json"))
+    ping = load(os.path.join(work, "pingpong.json"))
+    kernels = kernel_figures(os.path.join(work, "kernels.json"))
+    cosim = load(os.path.join(work, "cosim.summary.json"))
+    steps_t = load(os.path.join(work, "cosim.steps.json"), required=False)
+    probe_run = load(os.path.join(work, "cosim-probe.summary.json"), required=False)
+    if steps_t is not None and probe_run is not None:
+        # The timed run's own mean, to show what the probe costs against the main run.
+        steps_t["run_wall_over_steps_us"] = 1e6 * probe_run["wall_s"] / probe_run["steps"]
+    equal = open(os.path.join(work, "cosim.equal.txt")).read().strip() == "true"
+
+    services = ["trajectory", "plant", "correction", "logger"]
+    rusage = {s: load(os.path.join(work, f"cosim.{s}.rusage.json")) for s in services}
+    steps = cosim["steps"]
+    dt = cosim["simulated_s"] / steps
+    wall = cosim["wall_s"]
+    cosim_steps_per_s = steps / wall
+    mean_us = 1e6 * wall / steps
+
+    local_voyage = [load(p) for p in sorted(glob.glob(os.path.join(work, "local.voyage.*.summary.json")))]
+    local_default = [load(p) for p in sorted(glob.glob(os.path.join(work, "local.default.*.summary.json")))]
+    local_rusage = load(os.path.join(work, "local.voyage.0.rusage.json"))
+
+    def sps(summaries):
+        return median([s["steps"] / s["wall_s"] for s in summaries]) if summaries else None
+
+    scaling = []
+    for p in glob.glob(os.path.join(work, "scaling.*.summary.json")):
+        s = load(p)
+        r = load(p.replace(".summary.json", ".rusage.json"))
+        scaling.append({"steps": s["steps"], "wall_s": s["wall_s"], "us_per_step": 1e6 * s["wall_s"] / s["steps"],
+                        "steps_per_s": s["steps"] / s["wall_s"], "peak_rss_mb": r["maxrss_kb"] / 1024.0,
+                        "cpu_s": r["user_s"] + r["sys_s"]})
+    scaling.sort(key=lambda x: x["steps"])
+
+    def mb(kb):
+        return kb / 1024.0
+
+    peak = {f"gyro-{s}": mb(rusage[s]["self_hwm_kb"] if rusage[s]["self_hwm_kb"] > 0 else rusage[s]["maxrss_kb"])
+            for s in services}
+    peak["gyro-sim"] = mb(local_rusage["maxrss_kb"])
+    cpu = {f"gyro-{s}": rusage[s]["self_cpu_s"] if rusage[s]["self_cpu_s"] >= 0 else rusage[s]["user_s"] + rusage[s]["sys_s"]
+           for s in services}
+    cpu["gyro-sim"] = local_rusage["user_s"] + local_rusage["sys_s"]
+    rows = 4 * (steps + 1)
+
+    plant_us = to_unit(kernels["BM_PlantAdvance"], "us")
+    law_ns = to_unit(kernels["BM_LawTorques"], "ns")
+    p50 = steps_t["p50_us"] if steps_t else None
+    p99 = steps_t["p99_us"] if steps_t else None
+    result = {
+        "dds_rtt_p50_us": ping["p50_us"],
+        "dds_rtt_p99_us": ping["p99_us"],
+        "dds_rtt_mean_us": ping["mean_us"],
+        "dds_rtt_samples": ping["samples"],
+        "cosim_step_p50_us": p50,
+        "cosim_step_p99_us": p99,
+        "cosim_step_mean_us": mean_us,
+        "cosim_step_timing": steps_t["method"] if steps_t else
+            "unavailable: gyro-plant exposes no per-step timing and perf uprobes are not usable here; "
+            "cosim_step_mean_us = wall / steps",
+        "cosim_step_timed_run": steps_t,
+        "cosim_steps": steps,
+        "cosim_dt_s": dt,
+        "cosim_wall_s": wall,
+        "cosim_steps_per_s": cosim_steps_per_s,
+        "cosim_rtf": cosim["simulated_s"] / wall,
+        "cosim_equals_local": equal,
+        "cosim_step_p50_over_rtt_p50": (p50 / ping["p50_us"]) if p50 else None,
+        "cosim_step_mean_over_rtt_mean": mean_us / ping["mean_us"],
+        "local_steps_per_s": sps(local_default) if local_default else sps(local_voyage),
+        "local_steps_per_s_default": sps(local_default),
+        "local_steps_per_s_bench": sps(local_voyage),
+        "cosim_over_local_time": sps(local_voyage) / cosim_steps_per_s,
+        "plant_step_us": plant_us,
+        "law_call_ns": law_ns,
+        "trajectory_at_ns": to_unit(kernels["BM_TrajectoryAt"], "ns"),
+        "csv_row_format_ns": to_unit(kernels["BM_FormatRow"], "ns"),
+        "csv_rows_per_s": 4e9 / to_unit(kernels["BM_TablesStep"], "ns"),
+        "logger_rows_per_s": rows / wall,
+        "logger_rows_per_cpu_s": rows / cpu["gyro-logger"] if cpu["gyro-logger"] > 0 else None,
+        "peak_rss_mb": peak,
+        "cpu_s": cpu,
+        "cpu_us_per_step": {k: 1e6 * v / steps for k, v in cpu.items() if k != "gyro-sim"},
+        "context_switches_per_step": {f"gyro-{s}": (rusage[s]["voluntary_switches"] + rusage[s]["involuntary_switches"]) / steps
+                                      for s in services},
+        "process_wall_s": {f"gyro-{s}": rusage[s]["wall_s"] for s in services},
+        "scaling": scaling,
+        "scenario": meta["scenario"],
+        "quick": meta["quick"],
+        "commit": meta.get("commit"),
+        "machine": machine(),
+    }
+    with open(out, "w") as f:
+        json.dump(result, f, indent=2)
+        f.write("\n")
+    print_table(result)
+
+
+def fmt(v, spec=".1f"):
+    return "n/a" if v is None else format(v, spec)
+
+
+def print_table(r):
+    m = r["machine"]
+    print(f"\ngyrocosim benchmark  {m['date']}  {m['cpu_model']}, {m['cores']} cores, Linux {m['kernel']}"
+          f"{'  (--quick)' if r['quick'] else ''}")
+    rows = [
+        ("DDS round trip p50 / p99 (ping-pong)", f"{fmt(r['dds_rtt_p50_us'])} / {fmt(r['dds_rtt_p99_us'])} us"),
+        ("co-simulation step p50 / p99", f"{fmt(r['cosim_step_p50_us'])} / {fmt(r['cosim_step_p99_us'])} us"),
+        ("co-simulation step mean (wall / steps)", f"{fmt(r['cosim_step_mean_us'])} us"),
+        ("step p50 / RTT p50 (target <= 1.3)", fmt(r["cosim_step_p50_over_rtt_p50"], ".2f")),
+        ("co-simulation steps/s, RTF at dt = %g s" % r["cosim_dt_s"],
+         f"{fmt(r['cosim_steps_per_s'], '.0f')}, {fmt(r['cosim_rtf'], '.0f')}"),
+        ("co-simulation files == gyro-sim's", "yes" if r["cosim_equals_local"] else "NO"),
+        ("gyro-sim steps/s default.yaml (target >= 100000)", fmt(r["local_steps_per_s_default"], ".0f")),
+        ("gyro-sim steps/s bench scenario", fmt(r["local_steps_per_s_bench"], ".0f")),
+        ("plant advance() per step", f"{fmt(r['plant_step_us'], '.2f')} us"),
+        ("law torques() per call", f"{fmt(r['law_call_ns'], '.1f')} ns"),
+        ("CSV row formatting", f"{fmt(r['csv_row_format_ns'], '.0f')} ns"),
+        ("logger rows/s sustained (run) / per CPU-s", f"{fmt(r['logger_rows_per_s'], '.0f')} / {fmt(r['logger_rows_per_cpu_s'], '.0f')}"),
+    ]
+    width = max(len(a) for a, _ in rows)
+    for a, b in rows:
+        print(f"  {a:<{width}}  {b}")
+    print(f"  {'process':<16}{'CPU s':>8}{'CPU us/step':>13}{'peak RSS MB':>13}")
+    for p, c in r["cpu_s"].items():
+        per = r["cpu_us_per_step"].get(p)
+        print(f"  {p:<16}{c:>8.2f}{fmt(per):>13}{r['peak_rss_mb'][p]:>13.1f}")
+    print(f"  {'gyro-sim scaling':<16}{'steps':>10}{'wall s':>9}{'us/step':>9}{'peak RSS MB':>13}")
+    for s in r["scaling"]:
+        print(f"  {'':<16}{s['steps']:>10}{s['wall_s']:>9.3f}{s['us_per_step']:>9.2f}{s['peak_rss_mb']:>13.1f}")
+
+
+def main(argv):
+    if len(argv) >= 2 and argv[1] == "scenario" and len(argv) == 5:
+        derive_scenario(argv[2], int(argv[3]), argv[4])
+    elif len(argv) >= 2 and argv[1] == "step-times" and len(argv) == 5:
+        step_times(argv[2], argv[3], argv[4])
+    elif len(argv) >= 2 and argv[1] == "assemble" and len(argv) == 4:
+        assemble(argv[2], argv[3])
+    else:
+        fail("usage: see the docstring at the top of this file")
+
+
+if __name__ == "__main__":
+    main(sys.argv)

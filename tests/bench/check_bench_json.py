@@ -1,0 +1,60 @@
+#!/usr/bin/env python3
+"""Checks that a bench.json written by deploy/bench.sh is complete: every key of the
+issue is there and every figure is a finite number (the times themselves are not judged).
+cosim_step_p50_us / _p99_us may be null only when bench.json says why (cosim_step_timing)."""
+import json
+import math
+import sys
+
+NUMBERS = ["dds_rtt_p50_us", "dds_rtt_p99_us", "cosim_step_mean_us", "cosim_steps_per_s", "cosim_rtf",
+           "local_steps_per_s", "plant_step_us", "law_call_ns", "logger_rows_per_s"]
+PER_STEP = ["cosim_step_p50_us", "cosim_step_p99_us"]
+PROCESSES = ["gyro-trajectory", "gyro-plant", "gyro-correction", "gyro-logger", "gyro-sim"]
+MACHINE = ["cpu_model", "cores", "kernel", "date"]
+
+
+def finite_positive(value):
+    return isinstance(value, (int, float)) and not isinstance(value, bool) and math.isfinite(value) and value > 0
+
+
+def main(path):
+    data = json.load(open(path))
+    errors = []
+    for key in NUMBERS:
+        if not finite_positive(data.get(key)):
+            errors.append(f"{key} = {data.get(key)!r}: expected a finite number > 0")
+    for key in PER_STEP:
+        if key not in data:
+            errors.append(f"{key} missing")
+        elif data[key] is None:
+            if not str(data.get("cosim_step_timing", "")).startswith("unavailable"):
+                errors.append(f"{key} is null but cosim_step_timing does not say why")
+        elif not finite_positive(data[key]):
+            errors.append(f"{key} = {data[key]!r}: expected a finite number > 0 or null")
+    for key in ["peak_rss_mb", "cpu_s"]:
+        table = data.get(key)
+        if not isinstance(table, dict):
+            errors.append(f"{key}: expected a map per process")
+            continue
+        for p in PROCESSES:
+            if not finite_positive(table.get(p)):
+                errors.append(f"{key}[{p}] = {table.get(p)!r}: expected a finite number > 0")
+    machine = data.get("machine", {})
+    for key in MACHINE:
+        if machine.get(key) in (None, ""):
+            errors.append(f"machine.{key} missing")
+    if data.get("cosim_equals_local") is not True:
+        errors.append("cosim_equals_local is not true: the distributed run's files differ from gyro-sim's")
+    if len(data.get("scaling", [])) != 3:
+        errors.append("scaling: expected three gyro-sim runs")
+    for e in errors:
+        print(f"bench.json: {e}", file=sys.stderr)
+    if errors:
+        sys.exit(1)
+    print(f"bench.json complete: {path}")
+
+
+if __name__ == "__main__":
+    if len(sys.argv) != 2:
+        sys.exit("usage: check_bench_json.py bench.json")
+    main(sys.argv[1])

@@ -1,0 +1,186 @@
+# Sourced by tests/multihost/*.sh and tests/security/*.sh: <test>.sh BIN_DIR DOMAIN WORK_DIR.
+# Real processes over real Fast DDS, each test on its own DDS domain and in its own work
+# directory (ctest -j runs them side by side). On exit it stops whatever it started, runs
+# the test's own clean-up (CLEANUP, e.g. removing network namespaces), and fails if a
+# process or a Fast DDS shared-memory file of its own is left behind.
+set -euo pipefail
+
+[ $# -eq 3 ] || { echo "usage: $0 BIN_DIR DOMAIN WORK_DIR" >&2; exit 2; }
+BIN="$1"
+DOMAIN="$2"
+WORK="$3"
+HERE="$(cd "$(dirname "${BASH_SOURCE[0]}")" && pwd)"
+REPO="$(cd "$HERE/../.." && pwd)"
+LAUNCH="$REPO/deploy/launch"
+SCENARIO="$HERE/scenarios/cross_hosts.yaml"  # the scenario of every test of these two dirs
+TESTS_BIN="$(cd "$BIN/.." && pwd)/tests"      # gyro-intruder
+export GYROCOSIM_BIN_DIR="$BIN"
+source "$LAUNCH/shm.sh"
+
+rm -rf "$WORK"
+mkdir -p "$WORK"
+# Rendered secure profiles stay in the work directory, not in /tmp.
+export GYROCOSIM_RUNTIME_DIR="$WORK/runtime"
+SHM_TRACK="$WORK/shm-files"
+: > "$SHM_TRACK"
+ALL_PIDS=()     # every process this test started
+declare -A PID  # name -> pid
+declare -A CODE # name -> exit code (after wait_for)
+CLEANUP=()      # commands run on exit, last first
+
+fail() {
+  echo "FAIL: $*" >&2
+  exit 1
+}
+
+exited() { [ ! -e "/proc/$1" ] || [ "$(awk '{print $3}' "/proc/$1/stat" 2>/dev/null)" = Z ]; }
+
+# The gyrocosim programs and intruders running on this test's domain (also any that a
+# crashed launcher left), found by their command line.
+on_domain() {
+  local f
+  for f in /proc/[0-9]*/cmdline; do
+    { tr '\0' ' ' < "$f"; } 2>/dev/null | grep -q "gyro-[a-z]* .*--domain $DOMAIN " && echo "${f//[^0-9]/}"
+  done
+  return 0
+}
+
+stop_pids() {
+  local p t left=()
+  for p in "$@"; do exited "$p" || left+=("$p"); done
+  [ ${#left[@]} -eq 0 ] && return 0
+  kill -TERM "${left[@]}" 2>/dev/null || true
+  for t in $(seq 50); do
+    local any=0
+    for p in "${left[@]}"; do exited "$p" || any=1; done
+    [ "$any" = 0 ] && return 0
+    sleep 0.1
+  done
+  kill -KILL "${left[@]}" 2>/dev/null || true
+}
+
+finish() {
+  local status=$? p left=() i files
+  for p in "${ALL_PIDS[@]}" $(on_domain); do exited "$p" || left+=("$p"); done
+  stop_pids "${left[@]}"
+  for p in "${ALL_PIDS[@]}"; do wait "$p" 2>/dev/null || true; done
+  for ((i = ${#CLEANUP[@]} - 1; i >= 0; i--)); do eval "${CLEANUP[$i]}" || status=1; done
+  for i in $(seq 50); do [ -z "$(on_domain)" ] && break; sleep 0.1; done
+  files="$(shm_leftovers "$SHM_TRACK" "$DOMAIN")"
+  if [ -n "$files" ]; then
+    echo "FAIL: Fast DDS shared-memory files left behind:" $files >&2
+    rm -f $files
+    status=1
+  fi
+  if [ ${#left[@]} -gt 0 ] && [ "$status" -eq 0 ]; then
+    echo "FAIL: processes still running at the end: ${left[*]}" >&2
+    status=1
+  fi
+  [ "$status" -eq 0 ] && echo "PASS: $(basename "$0")"
+  exit "$status"
+}
+trap finish EXIT
+trap 'exit 130' INT TERM
+
+new_run_id() { od -An -N8 -tu8 /dev/urandom | tr -d ' '; }
+
+# start NAME LOG COMMAND...: in the background; its pid in PID[NAME].
+start() {
+  local name="$1" log="$2"
+  shift 2
+  "$@" > "$log" 2>&1 &
+  PID[$name]=$!
+  ALL_PIDS+=($!)
+  shm_track "$SHM_TRACK" "$!"
+}
+
+# wait_for TIMEOUT_S NAME...: waits until these have exited, recording CODE[NAME]; fails on
+# timeout. SAMPLE, if set, is a command run every tick while they run (checks, tracking).
+SAMPLE=""
+wait_for() {
+  local timeout="$1" begin n running
+  shift
+  begin=$(date +%s)
+  for n in "$@"; do unset "CODE[$n]"; done
+  while :; do
+    running=()
+    for n in "$@"; do
+      [ -n "${CODE[$n]:-}" ] && continue
+      if exited "${PID[$n]}"; then
+        local c=0
+        wait "${PID[$n]}" || c=$?
+        CODE[$n]=$c
+      else
+        running+=("${PID[$n]}")
+      fi
+    done
+    [ ${#running[@]} -eq 0 ] && return 0
+    shm_track "$SHM_TRACK" "${running[@]}"
+    [ -z "$SAMPLE" ] || $SAMPLE
+    [ $(($(date +%s) - begin)) -lt "$timeout" ] || fail "still running after ${timeout} s: $*"
+    sleep 0.1
+  done
+}
+
+# reference OUT_DIR: the single-process gyro-sim run of SCENARIO, the bit-exact reference.
+reference() {
+  "$BIN/gyro-sim" "$SCENARIO" --out "$1" > "$1.log" 2>&1 || fail "gyro-sim failed: $(cat "$1.log")"
+}
+
+# same_tables DIR_A DIR_B: the four CSV files are identical, byte for byte.
+same_tables() {
+  local f
+  for f in truth.csv measurements.csv torques.csv vehicle.csv; do
+    [ -s "$1/$f" ] || fail "$1/$f is missing or empty"
+    cmp "$1/$f" "$2/$f" || fail "$f differs between $1 and $2"
+  done
+}
+
+# completed DIR: summary.json says the run completed and every topic has one sample per step.
+completed() {
+  python3 - "$1/summary.json" <<'PY' || fail "$1/summary.json: not a complete run"
+import json, sys
+s = json.load(open(sys.argv[1]))
+n = s["steps"] + 1
+assert s["mode"] == "distributed" and s["status"] == "completed", s
+assert s["samples_per_topic"] == {t: n for t in ["instruments", "measurements", "torques", "truth", "vehicle"]}, s
+PY
+}
+
+# step_time DIR: wall_s / steps of the run, in milliseconds.
+step_time() {
+  python3 -c "import json,sys; s=json.load(open(sys.argv[1])); print('%.3f' % (1e3 * s['wall_s'] / s['steps']))" \
+    "$1/summary.json"
+}
+
+# cosim OUT_DIR RUN_ID [ENV=VALUE...]: starts the four services through their launch
+# scripts (logger first, trajectory last), with these variables; names them cosim-<service>.
+cosim() {
+  local out="$1" run_id="$2" s extra
+  shift 2
+  mkdir -p "$out/logs"
+  for s in logger plant correction trajectory; do
+    extra=()
+    [ "$s" = logger ] && extra=(--out "$out")
+    start "cosim-$s" "$out/logs/$s.log" env "$@" "$LAUNCH/$s.sh" "$SCENARIO" --domain "$DOMAIN" \
+      --run-id "$run_id" "${extra[@]}"
+  done
+}
+
+# cosim_ok OUT_DIR: every service of the last cosim exited 0.
+cosim_ok() {
+  local s
+  for s in logger plant correction trajectory; do
+    if [ "${CODE[cosim-$s]}" -ne 0 ]; then
+      tail -n 20 "$1"/logs/*.log >&2
+      fail "$s exited with ${CODE[cosim-$s]}"
+    fi
+  done
+}
+
+COSIM_NAMES=(cosim-logger cosim-plant cosim-correction cosim-trajectory)
+
+# make_certs DIR: the security material of one deployment (deploy/security/make-certs.sh).
+make_certs() {
+  "$REPO/deploy/security/make-certs.sh" "$1" > "$1.log" 2>&1 || fail "make-certs.sh failed: $(cat "$1.log")"
+}
