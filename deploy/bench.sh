@@ -194,20 +194,28 @@ PY
 echo "bench.sh: $steps steps, work files in $work (load average at start: $(cut -d' ' -f1-3 /proc/loadavg))"
 
 # --- 1. the DDS ping-pong ----------------------------------------------------------------
+# pingpong TAG WAIT: one ping-pong with that waiting scheme; the result in $work/TAG.json.
+pingpong() {
+  local tag="$1" wait="$2" pong_pid ping_pid
+  local pp=(--domain "$ping_domain" --samples "$rtt_samples" --warmup "$rtt_warmup" --profile "$profile" --wait "$wait")
+  run_bg "$work/$tag.pong.log" "$bin/gyro-bench-rusage" --out "$work/$tag.pong.rusage.json" -- \
+    "$bin/gyro-bench-pingpong" --role pong "${pp[@]}"
+  pong_pid=$last_pid
+  run_bg "$work/$tag.ping.log" "$bin/gyro-bench-rusage" --out "$work/$tag.ping.rusage.json" -- \
+    "$bin/gyro-bench-pingpong" --role ping "${pp[@]}" --out "$work/$tag.json"
+  ping_pid=$last_pid
+  if ! wait_all 300 ping="$ping_pid" pong="$pong_pid"; then
+    tail -n 5 "$work/$tag.ping.log" "$work/$tag.pong.log" >&2
+    die "the ping-pong ($wait) failed: $why"
+  fi
+  pids=()
+  sed "s/^/  ($wait) /" "$work/$tag.ping.log"
+}
 echo "bench.sh: [1/4] Fast DDS ping-pong, $rtt_samples round trips (domain $ping_domain)"
-pp=(--domain "$ping_domain" --samples "$rtt_samples" --warmup "$rtt_warmup" --profile "$profile")
-run_bg "$work/pong.log" "$bin/gyro-bench-rusage" --out "$work/pingpong.pong.rusage.json" -- \
-  "$bin/gyro-bench-pingpong" --role pong "${pp[@]}"
-pong_pid=$last_pid
-run_bg "$work/ping.log" "$bin/gyro-bench-rusage" --out "$work/pingpong.ping.rusage.json" -- \
-  "$bin/gyro-bench-pingpong" --role ping "${pp[@]}" --out "$work/pingpong.json"
-ping_pid=$last_pid
-if ! wait_all 300 ping="$ping_pid" pong="$pong_pid"; then
-  tail -n 5 "$work/ping.log" "$work/pong.log" >&2
-  die "the ping-pong failed: $why"
-fi
-pids=()
-cat "$work/ping.log"
+# The limit, with the services' waiting scheme; then answering inside the middleware's
+# callback, to show what the waiting scheme costs.
+pingpong pingpong slice
+pingpong pingpong-inline inline
 
 # --- 2. the kernels --------------------------------------------------------------------
 echo "bench.sh: [2/4] in-process kernels (Google Benchmark)"
@@ -314,5 +322,6 @@ for n in "${scaling[@]}"; do
   rm -rf "$work/scaling.$n.run"
 done
 
+cut -d' ' -f1-3 /proc/loadavg > "$work/loadavg-end.txt"
 python3 "$report" assemble "$work" "$out"
 echo "bench.sh: wrote $out"

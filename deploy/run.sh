@@ -46,6 +46,12 @@ if [ -z "${GYROCOSIM_BIN_DIR:-}" ]; then
   fi
 fi
 
+# Refuse a bad scenario file before starting anything (one clear message, not four).
+if ! check="$("$here/launch/trajectory.sh" "$scenario" --check 2>&1)"; then
+  echo "$check" | sed 's/^gyro-trajectory: //' >&2
+  die "the scenario file is not valid: nothing was started"
+fi
+
 if [ -z "$out" ]; then
   name="$(sed -n 's/^name:[[:space:]]*\([^[:space:]#]*\).*/\1/p' "$scenario" | head -n 1)"
   name="${name:-$(basename "$scenario" .yaml)}"
@@ -61,6 +67,7 @@ track="$logs/shm-files"
 # Indexed by the position of the service in $services.
 pids=()
 codes=()
+stopped_by_us=()
 # A process has exited when it is gone or a zombie (field 3 of /proc/PID/stat; bash
 # builtins only: this runs every tick and must not steal CPU from the services).
 exited() {
@@ -76,10 +83,15 @@ alive() {
   return 0
 }
 
-# Stops what still runs: TERM, then KILL after a grace period.
+# Stops what still runs: TERM (and CONT, so that a stopped service can act on it), then
+# KILL after a grace period. Records which services had to be stopped.
 stop_all() {
   local i t
-  for i in $(alive); do kill -TERM "${pids[$i]}" 2>/dev/null || true; done
+  for i in $(alive); do
+    stopped_by_us[$i]=1
+    kill -TERM "${pids[$i]}" 2>/dev/null || true
+    kill -CONT "${pids[$i]}" 2>/dev/null || true
+  done
   for t in $(seq 50); do [ -z "$(alive)" ] && break; sleep 0.1; done
   for i in $(alive); do
     echo "run.sh: ${services[$i]} does not stop: killing it" >&2
@@ -166,14 +178,25 @@ shm_ok=1
 clean_shm || shm_ok=0
 
 # The services that failed by themselves first, with their last words; then the rest.
-culprits="" others="" interrupted=""
+# A service the others lost (killed or hung) is named by them ("lost service X").
+culprits="" others="" interrupted="" lost=""
 for i in "${!services[@]}"; do
   s="${services[$i]}"
   c="${codes[$i]}"
+  if [ "$c" -ne 0 ] && [ -z "$lost" ]; then
+    lost="$(tr '\r' '\n' < "$logs/$s.log" | sed -n 's/.*stopped: lost service \([a-z]*\) .*/\1/p' | head -n 1)"
+    if [ -n "$lost" ]; then
+      echo "run.sh: the services lost $lost (killed or hung?); $s says:" >&2
+      tr '\r' '\n' < "$logs/$s.log" | grep -m 1 'stopped: lost service' | sed 's/^/    /' >&2
+    fi
+  fi
+  if [ "$c" -ne 0 ] && [ -n "${stopped_by_us[$i]:-}" ]; then
+    echo "run.sh: service $s did not stop by itself (exit $c): run.sh stopped it" >&2
+  fi
   case "$c" in
     0) ;;
     2) others="$others $s" ;;
-    130|143) interrupted="$interrupted $s" ;;
+    130|143) [ -n "${stopped_by_us[$i]:-}" ] || interrupted="$interrupted $s" ;;
     *) culprits="$culprits $s"
        if [ "$c" -eq 137 ]; then why="was killed (SIGKILL)"; elif [ "$c" -gt 128 ]; then why="died of signal $((c - 128))"; else why="failed"; fi
        echo "run.sh: service $s $why (exit $c); last lines of $logs/$s.log:" >&2
@@ -183,6 +206,7 @@ done
 [ -z "$interrupted" ] || echo "run.sh: interrupted:$interrupted" >&2
 [ -z "$others" ] || echo "run.sh: stopped because of it:$others (logs in $logs)" >&2
 if [ -n "$culprits$others$interrupted" ]; then
+  if [ -z "$culprits" ] && [ -n "$lost" ]; then culprits=" $lost (lost)"; fi
   die "the run failed:${culprits:-$others$interrupted} (run directory: $out)"
 fi
 [ "$shm_ok" = 1 ] || die "shared-memory files of this run were left behind"

@@ -20,12 +20,12 @@
 #                       service's key and certificate paths are written into a copy of
 #                       secure.xml (deploy/security/secure-profile.py), rewritten at each launch.
 
-# gyrocosim_profile_setup IDENTITY PARTICIPANT_PROFILE: resolves GYROCOSIM_PROFILE (and the
-# variables above) into FASTRTPS_DEFAULT_PROFILES_FILE and, for the discovery server,
-# ROS_DISCOVERY_SERVER. IDENTITY names the certificate directory under the security dir.
-# Exits with a message naming what is wrong. Also used by discovery-server.sh.
+# gyrocosim_profile_setup SERVICE: resolves GYROCOSIM_PROFILE (and the variables above) into
+# FASTRTPS_DEFAULT_PROFILES_FILE and, for the discovery server, ROS_DISCOVERY_SERVER.
+# SERVICE also names its identity, the certificate directory under the security dir.
+# Exits with a message naming what is wrong.
 gyrocosim_profile_setup() {
-  local identity="$1" participant="$2" who="launch/$1.sh"
+  local identity="$1" who="launch/$1.sh"
   local repo name base secure=0 file
   repo="$(cd "$(dirname "${BASH_SOURCE[0]}")/../.." && pwd)"
   if [ -z "${GYROCOSIM_PROFILE:-}" ] && [ -n "${FASTRTPS_DEFAULT_PROFILES_FILE:-}" ]; then
@@ -53,6 +53,8 @@ gyrocosim_profile_setup() {
       exit 1 ;;
   esac
   file="$repo/deploy/profiles/$base.xml"
+  # secure.xml is local.xml with the security block: the secure profile on one host.
+  [ "$secure" = 1 ] && [ "$base" = local ] && file="$repo/deploy/profiles/secure.xml"
   [ -r "$file" ] || { echo "$who: Fast DDS profile $file not found" >&2; exit 1; }
 
   if [ "$base" = discovery-server ]; then
@@ -96,7 +98,7 @@ gyrocosim_profile_setup() {
     sum="$(printf '%s' "$dir" | cksum | cut -d' ' -f1)"
     out="$runtime/$identity-$base-secure-$sum.xml"
     python3 "$repo/deploy/security/secure-profile.py" --base "$file" --secure "$repo/deploy/profiles/secure.xml" \
-      --participant "$participant" --security-dir "$dir" --identity "$identity" --out "$out" ||
+      --security-dir "$dir" --identity "$identity" --out "$out" ||
       { echo "$who: could not render the secure profile (above)" >&2; exit 1; }
     file="$out"
   fi
@@ -142,6 +144,6 @@ gyrocosim_launch() {
     exit 1
   fi
   gyrocosim_launch_options "$@"
-  gyrocosim_profile_setup "$service" gyrocosim_participant
+  gyrocosim_profile_setup "$service"
   exec "$bin" "${GYROCOSIM_ARGS[@]}"
 }

@@ -10,9 +10,15 @@
 #include <cstdio>
 #include <filesystem>
 #include <iostream>
+#include <optional>
 #include <thread>
 
+#include <fcntl.h>
+#include <sys/file.h>
 #include <unistd.h>
+
+#include <cerrno>
+#include <cstring>
 
 #include "gyrocosim/dds/endpoints.hpp"
 #include "gyrocosim/dds/service.hpp"
@@ -56,6 +62,28 @@ class ProgressLine {
   Clock::time_point shown_{};
 };
 
+// One logger per run directory: an exclusive flock on the directory, held while this
+// process lives (the kernel drops it however the process ends), so that a second logger
+// started with the same --out fails before it could truncate the files.
+class DirectoryLock {
+ public:
+  explicit DirectoryLock(const std::string& dir) : fd_(::open(dir.c_str(), O_RDONLY | O_DIRECTORY | O_CLOEXEC)) {
+    if (fd_ < 0) throw std::runtime_error(dir + ": cannot open the output directory: " + std::strerror(errno));
+    if (::flock(fd_, LOCK_EX | LOCK_NB) != 0) {
+      const int error = errno;
+      ::close(fd_);
+      throw std::runtime_error(dir + ": " + (error == EWOULDBLOCK ? "another gyro-logger is writing this run directory"
+                                                                  : std::string("cannot lock it: ") + std::strerror(error)));
+    }
+  }
+  ~DirectoryLock() { ::close(fd_); }
+  DirectoryLock(const DirectoryLock&) = delete;
+  DirectoryLock& operator=(const DirectoryLock&) = delete;
+
+ private:
+  int fd_;
+};
+
 // Clears the session's idle hook when the tables it flushes go away.
 class IdleFlush {
  public:
@@ -76,6 +104,7 @@ void run(dds::ServiceContext& context) {
   const std::string& dir = context.options.out_dir;
   std::filesystem::create_directories(dir);
   if (::access(dir.c_str(), W_OK) != 0) throw std::runtime_error(dir + ": the output directory is not writable");
+  const DirectoryLock lock(dir);
   dds::Reader<msg::Vehicle> vehicle(session);
   dds::Reader<msg::Instruments> instruments(session);
   dds::Reader<msg::Measurement> measurements(session);
@@ -100,13 +129,47 @@ void run(dds::ServiceContext& context) {
                                  {"torques", torques.received()}};
   };
 
+  std::optional<output::RunTables> tables;  // created once this logger is part of the run
+  // The rows of step k, topic by topic in step order; a topic already taken for step k is
+  // skipped, so that a drain can resume in the middle of a step. Waits for each sample
+  // (`wait`) or returns false at the first that has not arrived.
+  auto record_step = [&](std::int64_t k, bool wait) -> bool {
+    const double t = model::step_time_s(k, dt_ns);
+    auto next = [k, wait](auto& reader) { return wait ? std::optional(reader.take(k)) : reader.try_take(k); };
+    if (vehicle.received() == k) {
+      auto v = next(vehicle);
+      if (!v) return false;
+      tables->vehicle(k, t, dds::from_msg(*v));
+    }
+    if (instruments.received() == k && !next(instruments)) return false;  // checked and counted, no table
+    if (measurements.received() == k) {
+      auto m = next(measurements);
+      if (!m) return false;
+      tables->measurement(k, t, dds::from_msg(*m));
+    }
+    if (truth.received() == k) {
+      auto x = next(truth);
+      if (!x) return false;
+      const model::GyroAngles angles = dds::from_msg(*x);
+      tables->truth(k, t, angles);
+      alpha.add(t, angles.alpha);
+    }
+    auto m = next(torques);
+    if (!m) return false;
+    tables->torques(k, t, dds::from_msg(*m));
+    summary.last_step = k;
+    session.step_done(k);
+    return true;
+  };
+
   session.start();
   // Only now, with this logger accepted into the run: a second logger that tries to join
   // a running run refuses itself in start() and so never truncates the files.
-  output::RunTables tables(dir);
-  const IdleFlush idle_flush(session, tables);
+  tables.emplace(dir);
+  const IdleFlush idle_flush(session, *tables);
+  std::int64_t k = 0;
   try {
-    for (std::int64_t k = 0; k <= last; ++k) {
+    for (; k <= last; ++k) {
       // Off the critical path, the logger need not wake up for every sample: when the
       // last sample of this step (the torques) is not there yet, let a few steps
       // accumulate, leaving the CPU to the loop. The flow control bounds how many.
@@ -114,29 +177,30 @@ void run(dds::ServiceContext& context) {
         session.poll();
         std::this_thread::sleep_for(kBatchWait);
       }
-      const double t = model::step_time_s(k, dt_ns);
-      tables.vehicle(k, t, dds::from_msg(vehicle.take(k)));
-      instruments.take(k);  // not a table of the run directory: checked and counted
-      tables.measurement(k, t, dds::from_msg(measurements.take(k)));
-      const model::GyroAngles x = dds::from_msg(truth.take(k));
-      tables.truth(k, t, x);
-      alpha.add(t, x.alpha);
-      tables.torques(k, t, dds::from_msg(torques.take(k)));
-      summary.last_step = k;
-      session.step_done(k);
+      record_step(k, true);
       if ((k + 1) % dds::kProgressInterval == 0 || k == last) {
-        tables.flush();  // "written" in the progress report means handed to the kernel
+        tables->flush();  // "recorded" in the progress report means handed to the kernel
         session.announce(msg::STATE_RUNNING, k);
       }
-      progress.update(t, std::chrono::duration<double>(Clock::now() - session.started_at()).count(), k == last);
+      progress.update(model::step_time_s(k, dt_ns),
+                      std::chrono::duration<double>(Clock::now() - session.started_at()).count(), k == last);
     }
-    tables.close();
+    tables->close();
   } catch (const std::exception& e) {
-    // Whatever was received stays on disk, and the summary says how the run ended.
+    // The run is over, but what has arrived is recorded: every sample already in the
+    // readers' histories, in step order, up to the first gap or bad sample. Then the
+    // summary says how the run ended.
     progress.end();
-    tables.close();
+    try {
+      while (k <= last && record_step(k, false)) ++k;
+    } catch (const std::exception& drain_error) {
+      std::cerr << "gyro-logger: recorded what had arrived up to: " << drain_error.what() << "\n";
+    }
+    tables->close();
     record();
-    summary.status = dynamic_cast<const dds::Interrupted*>(&e) != nullptr ? "interrupted" : "failed";
+    // Interrupted also when a peer's report of its own SIGINT/SIGTERM came in first.
+    const bool interrupted = dynamic_cast<const dds::Interrupted*>(&e) != nullptr || dds::pending_signal() != 0;
+    summary.status = interrupted ? "interrupted" : "failed";
     summary.error = e.what();
     output::write_summary(dir, scenario, summary);
     throw;

@@ -118,6 +118,13 @@ def median(values):
     return v[n // 2] if n % 2 else 0.5 * (v[n // 2 - 1] + v[n // 2])
 
 
+def read_loadavg(path):
+    try:
+        return [float(x) for x in open(path).read().split()[:3]]
+    except (OSError, ValueError):
+        return None
+
+
 def machine():
     model = "unknown"
     try:
@@ -176,6 +183,7 @@ def to_unit(b, unit):
 def assemble(work, out):
     meta = load(os.path.join(work, "meta.json"))
     ping = load(os.path.join(work, "pingpong.json"))
+    ping_inline = load(os.path.join(work, "pingpong-inline.json"), required=False)
     kernels = kernel_figures(os.path.join(work, "kernels.json"))
     cosim = load(os.path.join(work, "cosim.summary.json"))
     steps_t = load(os.path.join(work, "cosim.steps.json"), required=False)
@@ -196,6 +204,15 @@ def assemble(work, out):
     local_voyage = [load(p) for p in sorted(glob.glob(os.path.join(work, "local.voyage.*.summary.json")))]
     local_default = [load(p) for p in sorted(glob.glob(os.path.join(work, "local.default.*.summary.json")))]
     local_rusage = load(os.path.join(work, "local.voyage.0.rusage.json"))
+    local_voyage_rusage = [load(p) for p in sorted(glob.glob(os.path.join(work, "local.voyage.*.rusage.json")))]
+    local_default_rusage = [load(p) for p in sorted(glob.glob(os.path.join(work, "local.default.*.rusage.json")))]
+
+    def cps(rusages, summaries):
+        # Steps per CPU second of the whole process (start-up included): less noisy than wall.
+        if not rusages:
+            return None
+        return median([s["steps"] / (r["user_s"] + r["sys_s"]) for r, s in zip(rusages, summaries)
+                       if r["user_s"] + r["sys_s"] > 0])
 
     def sps(summaries):
         return median([s["steps"] / s["wall_s"] for s in summaries]) if summaries else None
@@ -229,6 +246,8 @@ def assemble(work, out):
         "dds_rtt_p99_us": ping["p99_us"],
         "dds_rtt_mean_us": ping["mean_us"],
         "dds_rtt_samples": ping["samples"],
+        "dds_rtt_inline_p50_us": ping_inline["p50_us"] if ping_inline else None,
+        "dds_rtt_inline_p99_us": ping_inline["p99_us"] if ping_inline else None,
         "cosim_step_p50_us": p50,
         "cosim_step_p99_us": p99,
         "cosim_step_mean_us": mean_us,
@@ -247,6 +266,8 @@ def assemble(work, out):
         "local_steps_per_s": sps(local_default) if local_default else sps(local_voyage),
         "local_steps_per_s_default": sps(local_default),
         "local_steps_per_s_bench": sps(local_voyage),
+        "local_steps_per_cpu_s_default": cps(local_default_rusage, local_default),
+        "local_steps_per_cpu_s_bench": cps(local_voyage_rusage, local_voyage),
         "cosim_over_local_time": sps(local_voyage) / cosim_steps_per_s,
         "plant_step_us": plant_us,
         "law_call_ns": law_ns,
@@ -265,7 +286,8 @@ def assemble(work, out):
         "scenario": meta["scenario"],
         "quick": meta["quick"],
         "commit": meta.get("commit"),
-        "machine": machine(),
+        "machine": dict(machine(), loadavg_at_start=meta.get("loadavg_at_start"),
+                        loadavg_at_end=read_loadavg(os.path.join(work, "loadavg-end.txt"))),
     }
     with open(out, "w") as f:
         json.dump(result, f, indent=2)
@@ -281,8 +303,12 @@ def print_table(r):
     m = r["machine"]
     print(f"\ngyrocosim benchmark  {m['date']}  {m['cpu_model']}, {m['cores']} cores, Linux {m['kernel']}"
           f"{'  (--quick)' if r['quick'] else ''}")
+    load = m.get("loadavg_at_start")
+    if load and load[0] > 0.5:
+        print(f"  note: load average {load[0]:.2f} at the start (other work on this machine): times are noisy")
     rows = [
         ("DDS round trip p50 / p99 (ping-pong)", f"{fmt(r['dds_rtt_p50_us'])} / {fmt(r['dds_rtt_p99_us'])} us"),
+        ("  same, answered in the callback (inline)", f"{fmt(r['dds_rtt_inline_p50_us'])} / {fmt(r['dds_rtt_inline_p99_us'])} us"),
         ("co-simulation step p50 / p99", f"{fmt(r['cosim_step_p50_us'])} / {fmt(r['cosim_step_p99_us'])} us"),
         ("co-simulation step mean (wall / steps)", f"{fmt(r['cosim_step_mean_us'])} us"),
         ("step p50 / RTT p50 (target <= 1.3)", fmt(r["cosim_step_p50_over_rtt_p50"], ".2f")),
@@ -291,6 +317,8 @@ def print_table(r):
         ("co-simulation files == gyro-sim's", "yes" if r["cosim_equals_local"] else "NO"),
         ("gyro-sim steps/s default.yaml (target >= 100000)", fmt(r["local_steps_per_s_default"], ".0f")),
         ("gyro-sim steps/s bench scenario", fmt(r["local_steps_per_s_bench"], ".0f")),
+        ("gyro-sim steps per CPU-s default / bench", f"{fmt(r['local_steps_per_cpu_s_default'], '.0f')} / "
+                                                     f"{fmt(r['local_steps_per_cpu_s_bench'], '.0f')}"),
         ("plant advance() per step", f"{fmt(r['plant_step_us'], '.2f')} us"),
         ("law torques() per call", f"{fmt(r['law_call_ns'], '.1f')} ns"),
         ("CSV row formatting", f"{fmt(r['csv_row_format_ns'], '.0f')} ns"),

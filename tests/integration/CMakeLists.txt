@@ -9,10 +9,35 @@ function(gyrocosim_integration_test name domain timeout)
   set_tests_properties(integration.${name} PROPERTIES LABELS integration TIMEOUT ${timeout})
 endfunction()
 
+# The same with a script that takes arguments: gyrocosim_integration_case(NAME SCRIPT DOMAIN TIMEOUT ARGS...).
+function(gyrocosim_integration_case name script domain timeout)
+  add_test(NAME integration.${name}
+           COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/${script}.sh ${CMAKE_BINARY_DIR}/bin ${domain}
+                   ${CMAKE_CURRENT_BINARY_DIR}/${name} ${ARGN})
+  set_tests_properties(integration.${name} PROPERTIES LABELS integration TIMEOUT ${timeout})
+endfunction()
+
 gyrocosim_integration_test(local_equivalence 110 180)
 gyrocosim_integration_test(order_and_repeat 111 300)
 gyrocosim_integration_test(missing_service 112 180)
 gyrocosim_integration_test(run_script 113 300)
+
+# Reliability (domains 120-139): faults, crash safety, loss, intruders, bad input.
+set(domain 120)
+foreach(signal KILL STOP)
+  foreach(service trajectory plant correction logger)
+    string(TOLOWER ${signal} sig)
+    gyrocosim_integration_case(fault_${sig}_${service} faults ${domain} 120 ${service} ${signal})
+    math(EXPR domain "${domain} + 1")
+  endforeach()
+endforeach()
+gyrocosim_integration_test(logger_flush 128 120)
+gyrocosim_integration_test(interrupt 129 180)
+gyrocosim_integration_case(packet_loss_10 packet_loss 130 240 10)
+gyrocosim_integration_case(packet_loss_30 packet_loss 131 300 30)
+gyrocosim_integration_test(intruder 132 120)
+gyrocosim_integration_test(other_run 133 120)
+gyrocosim_integration_test(bad_samples 135 300)
 
 # The services' checks of samples and command lines, without DDS (GoogleTest).
 add_executable(dds_checks_test dds_checks_test.cpp)

@@ -1,14 +1,16 @@
-# Sourced by the integration tests: tests/integration/<test>.sh BIN_DIR DOMAIN WORK_DIR.
+# Sourced by the integration tests: tests/integration/<test>.sh BIN_DIR DOMAIN WORK_DIR [ARGS...]
+# (the test's own arguments are left in "$@").
 # Real processes, started through deploy/launch/<service>.sh, over real Fast DDS on the
 # loopback profile. Every test has its own DDS domain (so ctest -j can run them side by
 # side) and its own work directory; on exit it stops whatever it started and fails if a
 # process or a Fast DDS shared-memory file of its own is left behind.
 set -euo pipefail
 
-[ $# -eq 3 ] || { echo "usage: $0 BIN_DIR DOMAIN WORK_DIR" >&2; exit 2; }
+[ $# -ge 3 ] || { echo "usage: $0 BIN_DIR DOMAIN WORK_DIR [ARGS...]" >&2; exit 2; }
 BIN="$1"
 DOMAIN="$2"
 WORK="$3"
+shift 3
 TESTS="$(cd "$(dirname "${BASH_SOURCE[0]}")" && pwd)"
 REPO="$(cd "$TESTS/../.." && pwd)"
 SCENARIOS="$TESTS/scenarios"
@@ -34,11 +36,7 @@ exited() { [ ! -e "/proc/$1" ] || [ "$(awk '{print $3}' "/proc/$1/stat" 2>/dev/n
 
 # The services running on this test's domain, also those deploy/run.sh started.
 on_domain() {
-  local f
-  for f in /proc/[0-9]*/cmdline; do
-    { tr '\0' ' ' < "$f"; } 2>/dev/null | grep -q "gyro-[a-z]* .*--domain $DOMAIN " && echo "${f//[^0-9]/}"
-  done
-  return 0
+  pgrep -f -- "/gyro-[a-z-]+ .*--domain $DOMAIN( |\$)" || true
 }
 
 # On exit: stop what still runs, then check that nothing of this test is left.
@@ -154,4 +152,58 @@ rows() {
     [ $(($(wc -l < "$1/$f") - 1)) -eq "$n" ] || fail "$1/$f does not have $n rows"
   done
   echo "$n"
+}
+
+# pid_of SERVICE: the process of gyro-SERVICE on this test's domain (empty if none).
+pid_of() {
+  pgrep -f -- "^[^ ]*/gyro-$1 .*--domain $DOMAIN( |\$)" | head -n 1 || true
+}
+
+# wait_rows FILE N TIMEOUT_S: waits until FILE has at least N data rows; fails on timeout.
+wait_rows() {
+  local file="$1" n="$2" timeout="$3" t
+  for t in $(seq $((timeout * 20))); do
+    [ -f "$file" ] && [ $(($(wc -l < "$file") - 1)) -ge "$n" ] && return 0
+    sleep 0.05
+  done
+  fail "$file did not reach $n rows within $timeout s"
+}
+
+# check_tables RUN_DIR REFERENCE_DIR [verify_tables.py options]: the run's tables are
+# valid (complete rows, consecutive steps from 0, finite numbers) and a prefix of the
+# reference run's, byte for byte (see verify_tables.py).
+check_tables() {
+  python3 "$TESTS/verify_tables.py" "$@" || fail "the tables of $1 are not valid (see above)"
+}
+
+# edit_scenario SRC DST "OLD=>NEW"...: DST = SRC with each text replacement applied;
+# each OLD must occur exactly once.
+edit_scenario() {
+  local src="$1" dst="$2"
+  shift 2
+  python3 - "$src" "$dst" "$@" <<'PY' || fail "could not derive $2 from $1"
+import sys
+src, dst, *edits = sys.argv[1:]
+text = open(src).read()
+for e in edits:
+    old, new = e.split("=>", 1)
+    assert text.count(old) == 1, f"'{old}' occurs {text.count(old)} times in {src}"
+    text = text.replace(old, new)
+open(dst, "w").write(text)
+PY
+}
+
+# clean_killed_shm: after this test SIGKILLed services itself (not through run.sh, which
+# cleans up), removes the /dev/shm files they left that nobody uses any more, as
+# deploy/run.sh does (fastdds shm clean, then the run's own files); fails if any stays.
+clean_killed_shm() {
+  local left
+  left="$(shm_leftovers "$SHM_TRACK" "$DOMAIN")"
+  [ -z "$left" ] && return 0
+  echo "removing $(wc -l <<< "$left") /dev/shm file(s) left by the killed services"
+  fastdds shm clean > /dev/null 2>&1 || true
+  left="$(shm_leftovers "$SHM_TRACK" "$DOMAIN")"
+  [ -z "$left" ] || rm -f $left
+  left="$(shm_leftovers "$SHM_TRACK" "$DOMAIN")"
+  [ -z "$left" ] || fail "could not remove: $left"
 }

@@ -12,7 +12,8 @@ WORK="$3"
 HERE="$(cd "$(dirname "${BASH_SOURCE[0]}")" && pwd)"
 REPO="$(cd "$HERE/../.." && pwd)"
 LAUNCH="$REPO/deploy/launch"
-SCENARIO="$HERE/scenarios/cross_hosts.yaml"  # the scenario of every test of these two dirs
+# The scenario of every test of these two directories (step_times.sh takes another).
+SCENARIO="${GYROCOSIM_TEST_SCENARIO:-$HERE/scenarios/cross_hosts.yaml}"
 TESTS_BIN="$(cd "$BIN/.." && pwd)/tests"      # gyro-intruder
 export GYROCOSIM_BIN_DIR="$BIN"
 source "$LAUNCH/shm.sh"
@@ -36,13 +37,20 @@ fail() {
 exited() { [ ! -e "/proc/$1" ] || [ "$(awk '{print $3}' "/proc/$1/stat" 2>/dev/null)" = Z ]; }
 
 # The gyrocosim programs and intruders running on this test's domain (also any that a
-# crashed launcher left), found by their command line.
+# crashed launcher left), found by their command line (one python3, not a process per
+# /proc entry: this runs while the services do).
 on_domain() {
-  local f
-  for f in /proc/[0-9]*/cmdline; do
-    { tr '\0' ' ' < "$f"; } 2>/dev/null | grep -q "gyro-[a-z]* .*--domain $DOMAIN " && echo "${f//[^0-9]/}"
-  done
-  return 0
+  python3 - "$DOMAIN" <<'PY'
+import os, sys
+for pid in filter(str.isdigit, os.listdir("/proc")):
+    try:
+        argv = open("/proc/%s/cmdline" % pid, "rb").read().decode(errors="replace").split("\0")
+    except OSError:
+        continue
+    if os.path.basename(argv[0]).startswith("gyro-") and any(
+            a == "--domain" and b == sys.argv[1] for a, b in zip(argv, argv[1:])):
+        print(pid)
+PY
 }
 
 stop_pids() {
@@ -154,7 +162,9 @@ step_time() {
 }
 
 # cosim OUT_DIR RUN_ID [ENV=VALUE...]: starts the four services through their launch
-# scripts (logger first, trajectory last), with these variables; names them cosim-<service>.
+# scripts (logger first, trajectory last), with these variables and the options in
+# COSIM_ARGS; names them cosim-<service>.
+COSIM_ARGS=()
 cosim() {
   local out="$1" run_id="$2" s extra
   shift 2
@@ -163,7 +173,7 @@ cosim() {
     extra=()
     [ "$s" = logger ] && extra=(--out "$out")
     start "cosim-$s" "$out/logs/$s.log" env "$@" "$LAUNCH/$s.sh" "$SCENARIO" --domain "$DOMAIN" \
-      --run-id "$run_id" "${extra[@]}"
+      --run-id "$run_id" "${extra[@]}" "${COSIM_ARGS[@]}"
   done
 }
 

@@ -5,3 +5,16 @@ add_executable(gyro-intruder intruder.cpp)
 target_compile_options(gyro-intruder PRIVATE ${GYROCOSIM_WARNINGS})
 target_link_libraries(gyro-intruder PRIVATE gyrocosim_idl fastrtps fastcdr)
 set_target_properties(gyro-intruder PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/tests)
+
+# Each test: its own DDS domain (the integration tests use 110-113; bench.sh 140-141, 150),
+# its own work directory; all on one host (loopback and shared memory).
+function(gyrocosim_security_test name domain)
+  add_test(NAME security.${name}
+           COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/${name}.sh ${CMAKE_BINARY_DIR}/bin ${domain}
+                   ${CMAKE_CURRENT_BINARY_DIR}/${name})
+  set_tests_properties(security.${name} PROPERTIES LABELS security TIMEOUT 300)
+endfunction()
+gyrocosim_security_test(equivalence 154)
+gyrocosim_security_test(no_certificate 157)
+gyrocosim_security_test(forged_certificate 158)
+gyrocosim_security_test(not_permitted 159)

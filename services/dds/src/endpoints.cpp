@@ -77,6 +77,7 @@ void check_header(const char* topic, std::uint64_t run_id, std::int64_t step, st
     std::ostringstream text;
     text << "topic '" << topic << "': expected step " << expected_step << ", received step " << step
          << (step > expected_step ? " (steps went missing)" : " (a step went back or came twice)");
+    if (expected_step == 0) text << "; this service joined a run already under way?";
     throw std::runtime_error(text.str());
   }
   if (t_ns != step * config.dt_ns) {
@@ -96,6 +97,11 @@ void check_fields(const char* topic, std::int64_t step, const Field* fields, std
       throw std::runtime_error(text.str());
     }
   }
+}
+
+void report_discarded(const char* topic, msg::Role producer) {
+  std::cerr << "warning: topic '" << topic << "': discarding the samples of a writer that is not this run's "
+            << role_name(producer) << " (a second instance?)\n";
 }
 
 void report_corruption(const char* topic, const Corruption& c) {

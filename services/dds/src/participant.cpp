@@ -14,11 +14,11 @@ namespace gyrocosim::dds {
 
 namespace fdds = eprosima::fastdds::dds;
 
-// Counts the DATA submessages the lossy test transport let through (it drops every
-// (100 / P)-th deterministically, before this filter is asked).
+// What the lossy test transport did: datagrams carrying user data, and how many it dropped.
 struct LossyTransportStats {
-  int percent = 0;
-  std::atomic<std::uint64_t> passed{0};
+  unsigned percent = 0;
+  std::atomic<std::uint64_t> datagrams{0};
+  std::atomic<std::uint64_t> dropped{0};
 };
 
 namespace {
@@ -35,15 +35,41 @@ int drop_percent_from_environment() {
   return static_cast<int>(value);
 }
 
+// True if the RTPS message holds a DATA submessage of a user-defined writer (the data and
+// status topics); discovery and liveliness writers are builtin entities (kind 0xC_).
+bool carries_user_data(const unsigned char* b, std::uint32_t length) {
+  constexpr unsigned char kData = 0x15, kPad = 0x01, kInfoTs = 0x09;
+  if (length < 20 || b[0] != 'R' || b[1] != 'T' || b[2] != 'P' || b[3] != 'S') return false;
+  std::uint32_t pos = 20;  // after the RTPS header
+  while (pos + 4 <= length) {
+    const unsigned char id = b[pos];
+    const bool little = (b[pos + 1] & 1) != 0;
+    const std::uint32_t size = little ? (b[pos + 2] | (b[pos + 3] << 8)) : ((b[pos + 2] << 8) | b[pos + 3]);
+    const std::uint32_t body = pos + 4;
+    // DATA: extraFlags(2) octetsToInlineQos(2) readerId(4) writerId(4); the kind is writerId's last octet.
+    if (id == kData && body + 12 <= length && (b[body + 11] & 0xC0) == 0) return true;
+    if (size == 0 && id != kPad && id != kInfoTs) break;  // the last submessage
+    pos = body + size;
+  }
+  return false;
+}
+
 // TEST ONLY: the lossy UDPv4 test transport on loopback instead of the profile's transports.
+// It drops every (100 / P)-th datagram that carries user data, whatever else it carries.
+// Not dropDataMessagesPercentage: that one drops the whole datagram as soon as one of its
+// DATA submessages comes up, so at 30 % every datagram with 4 or more samples (the
+// repairs after a loss) is dropped, and a reliable writer can never catch up - an
+// artefact of the shim; a network loses datagrams whatever they hold.
 std::shared_ptr<LossyTransportStats> use_lossy_transport(fdds::DomainParticipantQos& qos, int percent) {
   auto stats = std::make_shared<LossyTransportStats>();
-  stats->percent = percent;
+  stats->percent = static_cast<unsigned>(percent);
   auto udp = std::make_shared<eprosima::fastdds::rtps::test_UDPv4TransportDescriptor>();
-  udp->dropDataMessagesPercentage = static_cast<std::uint8_t>(percent);
-  udp->drop_data_messages_filter_ = [stats](eprosima::fastrtps::rtps::CDRMessage_t&) {
-    stats->passed.fetch_add(1, std::memory_order_relaxed);
-    return false;
+  udp->messages_filter_ = [stats](eprosima::fastrtps::rtps::CDRMessage_t& message) {
+    if (!carries_user_data(message.buffer, message.length)) return false;
+    const std::uint64_t n = stats->datagrams.fetch_add(1) + 1;
+    const bool drop = n * stats->percent / 100 != (n - 1) * stats->percent / 100;
+    if (drop) stats->dropped.fetch_add(1);
+    return drop;
   };
   udp->interfaceWhiteList.emplace_back("127.0.0.1");
   qos.transport().user_transports.clear();
@@ -85,7 +111,7 @@ Participant::Participant(int domain, const std::string& name) : domain_(domain),
   if (drop_percent >= 0) {
     lossy_ = use_lossy_transport(qos, drop_percent);
     std::cerr << name << ": TEST ONLY (" << kDropPercentVariable << "): UDPv4 on 127.0.0.1 dropping "
-              << drop_percent << " % of the DATA submessages, shared memory off\n";
+              << drop_percent << " % of the datagrams with user data, shared memory off\n";
   }
   participant_ = check_created(factory->create_participant(static_cast<fdds::DomainId_t>(domain), qos),
                                "the DDS participant on domain " + std::to_string(domain));
@@ -111,12 +137,8 @@ Participant::~Participant() {
   report(fdds::DomainParticipantFactory::get_instance()->delete_participant(participant_),
          "deleting the participant");
   if (lossy_) {
-    // Each drop is decided before the filter counts: passed = (100 - P) % of the total.
-    const auto passed = lossy_->passed.load();
-    const auto dropped = lossy_->percent >= 100 ? 0 : passed * static_cast<unsigned>(lossy_->percent) /
-                                                          static_cast<unsigned>(100 - lossy_->percent);
-    std::cerr << name_ << ": TEST ONLY (" << kDropPercentVariable << "): " << passed
-              << " DATA submessages sent, about " << dropped << " dropped\n";
+    std::cerr << name_ << ": TEST ONLY (" << kDropPercentVariable << "): dropped " << lossy_->dropped.load()
+              << " of " << lossy_->datagrams.load() << " datagrams with user data\n";
   }
 }
 

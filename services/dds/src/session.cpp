@@ -280,6 +280,13 @@ void Session::idle() {
   poll();
 }
 
+bool Session::from_member(msg::Role role, const InstanceHandle& publication) const {
+  const Peer* peer = find_peer(role);
+  if (peer == nullptr) return false;
+  return eprosima::fastrtps::rtps::iHandle2GUID(peer->handle).guidPrefix ==
+         eprosima::fastrtps::rtps::iHandle2GUID(publication).guidPrefix;
+}
+
 const Session::Peer* Session::find_peer(msg::Role role) const {
   for (const Peer& p : peers_) {
     if (p.role == role) return &p;
@@ -293,7 +300,15 @@ bool Session::all_ready() const {
     const Peer* peer = find_peer(role);
     if (peer == nullptr || peer->state == msg::STATE_STARTING) return false;
   }
-  return true;
+  // Not before the state of every status writer on the domain is known (each keeps its
+  // last sample, TRANSIENT_LOCAL, but samples of different writers arrive in any order):
+  // a service that joins a running run must see the instance that already has its role
+  // before it could take the others' READY for an invitation. The count includes this
+  // service's own writer.
+  fdds::SubscriptionMatchedStatus matched;
+  check(status_reader_->get_subscription_matched_status(matched), "reading the match status of the status topic");
+  const std::size_t known = 1 + peers_.size() + ignored_.size();
+  return known >= static_cast<std::size_t>(matched.current_count);
 }
 
 std::string Session::own_unmatched() const {
@@ -342,7 +357,10 @@ void Session::start() {
       announce(msg::STATE_READY, -1);
       ready = true;
     }
-    if (ready && all_ready()) break;
+    if (ready && all_ready()) {
+      refuse_if_under_way();
+      break;
+    }
     if (Clock::now() >= deadline) {
       throw DdsError(startup_report(std::chrono::duration<double>(Clock::now() - begin).count()));
     }
@@ -351,6 +369,21 @@ void Session::start() {
   }
   started_at_ = Clock::now();
   started_ = true;
+}
+
+// A service cannot be late for its own run: no peer can report progress (the logger's
+// RUNNING, anyone's DONE) before every member published step 0. So a service that sees
+// it at start-up is a second instance joining a run under way, which it must not enter.
+void Session::refuse_if_under_way() const {
+  for (const Peer& p : peers_) {
+    if (p.state == msg::STATE_RUNNING || p.state == msg::STATE_DONE || p.state == msg::STATE_FINISHED) {
+      throw std::runtime_error("run " + hex(config_.run_id) + " on domain " + std::to_string(config_.domain) +
+                               " is already under way (" + role_name(p.role) + " (" + p.instance + ") is " +
+                               state_name(p.state) + " at step " + std::to_string(p.step) + "): this " +
+                               role_name(config_.role) + " service (" + instance_ +
+                               ") refuses to join (one instance of each service per run and domain)");
+    }
+  }
 }
 
 void Session::wait_for_logger(std::int64_t step) {

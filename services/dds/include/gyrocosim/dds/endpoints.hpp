@@ -35,6 +35,7 @@ void check_header(const char* topic, std::uint64_t run_id, std::int64_t step, st
                   const SessionConfig& config, std::int64_t expected_step);
 void check_fields(const char* topic, std::int64_t step, const Field* fields, std::size_t count, bool sending);
 void report_corruption(const char* topic, const Corruption& corruption);
+void report_discarded(const char* topic, msg::Role producer);
 
 template <class Msg>
 class Writer : public Endpoint {
@@ -124,25 +125,37 @@ class Reader : public Endpoint {
   // The lockstep wait: blocks until the sample of `step` arrived (it must be the next
   // one of this topic), watching for faults and signals meanwhile.
   Msg take(std::int64_t step) {
-    Msg sample;
-    eprosima::fastdds::dds::SampleInfo info;
     for (;;) {
-      ReturnCode rc = reader_->take_next_sample(&sample, &info);
-      if (rc == ReturnCode::RETCODE_OK) {
-        if (!info.valid_data) continue;
-        check_header(Traits::name, sample.run_id(), sample.step(), sample.t_ns(), session_.config(), step);
-        const auto fields = Traits::fields(sample);
-        check_fields(Traits::name, step, fields.data(), fields.size(), false);
-        ++received_;
-        session_.note_received(Traits::producer, step);
+      if (std::optional<Msg> sample = try_take(step)) {
         session_.keep_alive();
-        return sample;
+        return *sample;
       }
-      if (rc != ReturnCode::RETCODE_NO_DATA) check(rc, std::string("taking a sample of topic '") + Traits::name + "'");
       session_.poll();
       session_.on_idle();
       reader_->wait_for_unread_message(eprosima::fastrtps::Duration_t(
           0, static_cast<std::uint32_t>(std::chrono::nanoseconds(kWaitSlice).count())));
+    }
+  }
+
+  // Without waiting: the sample of `step` if it has arrived (checked as by take()).
+  std::optional<Msg> try_take(std::int64_t step) {
+    Msg sample;
+    eprosima::fastdds::dds::SampleInfo info;
+    for (;;) {
+      ReturnCode rc = reader_->take_next_sample(&sample, &info);
+      if (rc == ReturnCode::RETCODE_NO_DATA) return std::nullopt;
+      check(rc, std::string("taking a sample of topic '") + Traits::name + "'");
+      if (!info.valid_data) continue;
+      if (!session_.from_member(Traits::producer, info.publication_handle)) {
+        if (discarded_++ == 0) report_discarded(Traits::name, Traits::producer);
+        continue;
+      }
+      check_header(Traits::name, sample.run_id(), sample.step(), sample.t_ns(), session_.config(), step);
+      const auto fields = Traits::fields(sample);
+      check_fields(Traits::name, step, fields.data(), fields.size(), false);
+      ++received_;
+      session_.note_received(Traits::producer, step);
+      return sample;
     }
   }
 
@@ -155,6 +168,7 @@ class Reader : public Endpoint {
   Session& session_;
   eprosima::fastdds::dds::DataReader* reader_;
   std::int64_t received_ = 0;
+  std::int64_t discarded_ = 0;  // samples of a writer that is not a member of the run
 };
 
 }  // namespace gyrocosim::dds

@@ -24,9 +24,10 @@ inline constexpr const char* kStatusWriterProfile = "gyrocosim_status_writer";
 inline constexpr const char* kStatusReaderProfile = "gyrocosim_status_reader";
 
 // TEST ONLY (tests/integration/packet_loss.sh): GYROCOSIM_TEST_DROP_PERCENT=P (0..100)
-// replaces the profile's transports by Fast DDS's lossy test transport, UDPv4 on
-// 127.0.0.1 dropping P % of the DATA submessages of user and status writers (discovery
-// is not dropped); shared memory and the builtin transports are off.
+// replaces the profile's transports by Fast DDS's test transport (test_UDPv4Transport),
+// UDPv4 on 127.0.0.1, dropping P % of the datagrams that carry samples of the data and
+// status topics (discovery and liveliness messages are not dropped); shared memory and
+// the builtin transports are off. Unset in normal use.
 inline constexpr const char* kDropPercentVariable = "GYROCOSIM_TEST_DROP_PERCENT";
 
 // Loads `profile_file` (if not empty) into the participant factory and checks that the

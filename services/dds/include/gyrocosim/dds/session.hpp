@@ -124,6 +124,10 @@ class Session {
   // Flow control: blocks until the logger has written every topic up to `step`.
   void wait_for_logger(std::int64_t step);
   std::int64_t logger_step() const { return logger_step_; }
+  // Whether a data sample's writer belongs to the participant of the service that has
+  // `role` in this run: a second instance that got past start-up all the same (a race of
+  // discovery) has its samples discarded, never mixed in.
+  bool from_member(msg::Role role, const eprosima::fastrtps::rtps::InstanceHandle_t& publication) const;
   // Data readers record what they received, to name the last step of a lost peer.
   void note_received(msg::Role from, std::int64_t step) { last_step_from_[from] = step; }
   // The last step this service completed, reported with a failure.
@@ -157,6 +161,7 @@ class Session {
   void take_status();
   void check_lost();
   bool all_ready() const;
+  void refuse_if_under_way() const;
   std::string startup_report(double waited_s) const;
   std::string own_unmatched() const;
   const Peer* find_peer(msg::Role role) const;

@@ -1,0 +1,61 @@
+#!/usr/bin/env bash
+# A second instance of a service joining a running co-simulation (same run id and
+# domain) is refused, not mixed in: a second correction computer, a second trajectory
+# (it needs no input, so it would publish at once) and a second logger each refuse to
+# join (exit 1, naming the instance that has the role) and create no file; a second
+# logger with the same --out is refused by the directory lock before it could truncate
+# a file. The running services ignore them, and the run completes with gyro-sim's
+# tables, bit for bit.
+source "$(dirname "${BASH_SOURCE[0]}")/lib.sh"
+
+scenario="$WORK/paced.yaml"
+edit_scenario "$SCENARIOS/flight_short.yaml" "$scenario" "pace: fast=>pace: 20"
+"$BIN/gyro-sim" "$scenario" --out "$WORK/local" > "$WORK/local.log" 2>&1 || fail "gyro-sim: $(cat "$WORK/local.log")"
+out="$WORK/run"
+mkdir -p "$out/logs"
+run_id="$(new_run_id)"
+PID=()
+for s in logger plant correction trajectory; do
+  extra=()
+  [ "$s" = logger ] && extra=(--out "$out")
+  start "$s" "$out/logs/$s.log" "$scenario" --domain "$DOMAIN" --run-id "$run_id" "${extra[@]}"
+done
+wait_rows "$out/truth.csv" 300 60
+# One after the other (each would also see the other as a second instance).
+declare -A intruder_code
+for s in correction trajectory logger logger-same-dir; do
+  extra=()
+  [ "$s" = logger ] && extra=(--out "$WORK/intruder-out")
+  [ "$s" = logger-same-dir ] && extra=(--out "$out")
+  "$LAUNCH/${s%-same-dir}.sh" "$scenario" --domain "$DOMAIN" --run-id "$run_id" "${extra[@]}" \
+    > "$WORK/intruder-$s.log" 2>&1 &
+  p=$!
+  ALL_PIDS+=($p)
+  shm_track "$SHM_TRACK" "$p"
+  c=0
+  wait "$p" || c=$?
+  intruder_code[$s]=$c
+done
+wait_all 120
+for s in correction trajectory logger logger-same-dir; do
+  log="$WORK/intruder-$s.log"
+  echo "second $s: $(cat "$log")"
+  [ "${intruder_code[$s]}" -eq 1 ] || fail "the second $s exited with ${intruder_code[$s]}, expected 1"
+  if [ "$s" = logger-same-dir ]; then
+    grep -qF "$out: another gyro-logger is writing this run directory" "$log" ||
+      fail "the second logger with the same --out was not refused by the directory lock"
+  else
+    grep -q "another $s service (gyro-$s@[^)]*) already takes part in run 0x[0-9a-f]* on domain $DOMAIN: this one (gyro-$s@[^)]*) refuses to join" "$log" ||
+      fail "the second $s does not say why it refuses to join"
+  fi
+done
+[ -z "$(ls "$WORK/intruder-out" 2>/dev/null)" ] || fail "the refused logger created files: $(ls "$WORK/intruder-out")"
+for s in trajectory plant correction logger; do
+  [ "${CODE[$s]}" -eq 0 ] || fail "$s exited with ${CODE[$s]}: $(cat "$out/logs/$s.log")"
+done
+grep -q "warning: ignoring service correction (gyro-correction@" "$out/logs/plant.log" ||
+  fail "the plant does not report that it ignored the second correction computer"
+grep -q "warning: ignoring service trajectory (gyro-trajectory@" "$out/logs/plant.log" ||
+  fail "the plant does not report that it ignored the second trajectory"
+same_tables "$WORK/local" "$out"
+echo "both intruders refused; the run completed with gyro-sim's tables"

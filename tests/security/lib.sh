@@ -1,0 +1,78 @@
+# Sourced by tests/security/*.sh (BIN_DIR DOMAIN WORK_DIR): tests/multihost/lib.sh (processes,
+# clean-up, reference, comparisons) plus the secure co-simulation and the intruder.
+source "$(dirname "${BASH_SOURCE[0]}")/../multihost/lib.sh"
+
+INTRUDER="$TESTS_BIN/gyro-intruder"
+[ -x "$INTRUDER" ] || fail "$INTRUDER not built"
+PROFILES="$REPO/deploy/profiles"
+RENDER="$REPO/deploy/security/secure-profile.py"
+
+# The real deployment's security material, and the gyro-sim reference with its steps and dt.
+CERTS="$WORK/certs"
+make_certs "$CERTS"
+reference "$WORK/reference"
+STEPS="$(python3 -c "import json,sys; print(json.load(open(sys.argv[1]))['steps'])" "$WORK/reference/summary.json")"
+DT_NS="$(python3 -c "import json,sys; print(json.load(open(sys.argv[1]))['configuration']['cosim']['dt_ns'])" \
+         "$WORK/reference/summary.json")"
+
+# secure_cosim OUT_DIR RUN_ID: the four services under the secure profile, with the identities
+# of CERTS, started through their launch scripts.
+secure_cosim() {
+  cosim "$1" "$2" GYROCOSIM_PROFILE=secure GYROCOSIM_SECURITY_DIR="$CERTS"
+}
+
+# render OUT_FILE ARGS...: a secure profile (secure.xml) for a participant of the tests,
+# with the identity files that ARGS name (secure-profile.py options).
+render() {
+  local out="$1"
+  shift
+  python3 "$RENDER" --base "$PROFILES/secure.xml" --secure "$PROFILES/secure.xml" --out "$out" "$@" ||
+    fail "rendering $out failed"
+}
+
+# intruder_start PROFILE_FILE RUN_ID: gyro-intruder on this domain with that Fast DDS profile,
+# forging torques of the run RUN_ID; returns once it is on the domain (or refused).
+intruder_start() {
+  local profile="$1" run_id="$2" t
+  start intruder "$WORK/intruder.out" env FASTRTPS_DEFAULT_PROFILES_FILE="$profile" "$INTRUDER" \
+    --domain "$DOMAIN" --run-id "$run_id" --steps "$STEPS" --dt-ns "$DT_NS" --duration 200
+  for t in $(seq 100); do
+    grep -q '^readers_refused=\|^participant=refused' "$WORK/intruder.out" && return 0
+    exited "${PID[intruder]}" && fail "the intruder died: $(cat "$WORK/intruder.out")"
+    sleep 0.1
+  done
+  fail "the intruder did not come up within 10 s: $(cat "$WORK/intruder.out")"
+}
+
+# intruder_stop: stops it (SIGTERM: it reports and leaves) and reads its report into REPORT.
+declare -A REPORT
+intruder_stop() {
+  local line
+  exited "${PID[intruder]}" && fail "the intruder stopped before the end of the run: $(cat "$WORK/intruder.out")"
+  kill -TERM "${PID[intruder]}"
+  wait_for 30 intruder
+  [ "${CODE[intruder]}" -eq 0 ] || fail "the intruder exited with ${CODE[intruder]}: $(cat "$WORK/intruder.out")"
+  REPORT=()
+  while IFS='=' read -r key value; do
+    [[ "$key" =~ ^[a-z_]+$ ]] && REPORT[$key]="$value"
+  done < <(grep -E '^[a-z_]+=' "$WORK/intruder.out")
+  line="$(for k in "${!REPORT[@]}"; do printf '%s=%s ' "$k" "${REPORT[$k]}"; done)"
+  echo "intruder: $line"
+}
+
+# expect KEY OP VALUE: asserts on the intruder's report (OP: = or -ge or -eq).
+expect() {
+  local key="$1" op="$2" value="$3" got="${REPORT[$1]:-}"
+  [ -n "$got" ] || fail "the intruder did not report $key: $(cat "$WORK/intruder.out")"
+  case "$op" in
+    =) [ "$got" = "$value" ] ;;
+    *) [ "$got" "$op" "$value" ] ;;
+  esac || fail "intruder: expected $key $op $value, got $key=$got"
+}
+
+# unchanged OUT_DIR: the run completed and equals gyro-sim bit for bit (no forged torque got in).
+unchanged() {
+  cosim_ok "$1"
+  completed "$1"
+  same_tables "$WORK/reference" "$1"
+}
