@@ -175,9 +175,12 @@ def kernel_figures(path):
     return by_name
 
 
-def to_unit(b, unit):
+def to_unit(b, unit, field="cpu_time"):
+    """A kernel's cost per call: its CPU time by default (preemption by other work on a
+    busy machine inflates real_time, not cpu_time; for these single-threaded kernels
+    they are equal on a quiet one)."""
     scale = {"ns": 1.0, "us": 1e3, "ms": 1e6, "s": 1e9}
-    return b["real_time"] * scale[b.get("time_unit", "ns")] / scale[unit]
+    return b[field] * scale[b.get("time_unit", "ns")] / scale[unit]
 
 
 def assemble(work, out):
@@ -271,6 +274,8 @@ def assemble(work, out):
         "cosim_over_local_time": sps(local_voyage) / cosim_steps_per_s,
         "plant_step_us": plant_us,
         "law_call_ns": law_ns,
+        "plant_step_us_real": to_unit(kernels["BM_PlantAdvance"], "us", "real_time"),
+        "law_call_ns_real": to_unit(kernels["BM_LawTorques"], "ns", "real_time"),
         "trajectory_at_ns": to_unit(kernels["BM_TrajectoryAt"], "ns"),
         "csv_row_format_ns": to_unit(kernels["BM_FormatRow"], "ns"),
         "csv_rows_per_s": 4e9 / to_unit(kernels["BM_TablesStep"], "ns"),

@@ -37,7 +37,9 @@ gyrocosim_integration_case(packet_loss_10 packet_loss 130 240 10)
 gyrocosim_integration_case(packet_loss_30 packet_loss 131 300 30)
 gyrocosim_integration_test(intruder 132 120)
 gyrocosim_integration_test(other_run 133 120)
+gyrocosim_integration_test(bad_scenarios 134 300)
 gyrocosim_integration_test(bad_samples 135 300)
+gyrocosim_integration_test(singular 136 120)
 
 # The services' checks of samples and command lines, without DDS (GoogleTest).
 add_executable(dds_checks_test dds_checks_test.cpp)

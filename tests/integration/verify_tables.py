@@ -10,6 +10,8 @@ consecutive from 0; and the file is a prefix of the reference run's file, byte f
 (so every row present is the row gyro-sim wrote for that step).
 --min-rows N: each table has at least N rows (the steps the logger reported recorded).
 --complete: each table has exactly the reference's rows.
+--common-prefix: the reference may also be the shorter one (a reference run that failed
+too): the shorter file must be a prefix of the longer.
 --status S: summary.json exists with that status, its last_step is the last step of every
 table and samples_per_topic equals each table's number of rows (every sample the logger
 received is on disk).
@@ -24,7 +26,7 @@ TABLES = {"truth.csv": "truth", "measurements.csv": "measurements", "torques.csv
           "vehicle.csv": "vehicle"}
 
 
-def check_table(path, reference_path):
+def check_table(path, reference_path, common_prefix=False):
     """Returns the number of data rows; raises AssertionError naming the problem."""
     data = open(path, "rb").read()
     reference = open(reference_path, "rb").read()
@@ -40,7 +42,10 @@ def check_table(path, reference_path):
         for part in parts:
             value = float(part)  # raises on a torn or garbled number
             assert math.isfinite(value), f"{path}: step {number}: {part} is not finite"
-    assert reference.startswith(data), f"{path}: its {len(lines) - 1} rows are not a prefix of {reference_path}"
+    if common_prefix and len(reference) < len(data):
+        assert data.startswith(reference), f"{path}: {reference_path} is not a prefix of it"
+    else:
+        assert reference.startswith(data), f"{path}: its {len(lines) - 1} rows are not a prefix of {reference_path}"
     return len(lines) - 1
 
 
@@ -51,13 +56,14 @@ def main():
     parser.add_argument("--status")
     parser.add_argument("--min-rows", type=int, default=0)
     parser.add_argument("--complete", action="store_true")
+    parser.add_argument("--common-prefix", action="store_true")
     args = parser.parse_args()
     rows = {}
     try:
         for name in TABLES:
             path = os.path.join(args.run_dir, name)
             assert os.path.exists(path), f"{path} is missing"
-            rows[name] = check_table(path, os.path.join(args.reference_dir, name))
+            rows[name] = check_table(path, os.path.join(args.reference_dir, name), args.common_prefix)
             assert rows[name] >= args.min_rows, f"{path}: {rows[name]} rows, expected at least {args.min_rows}"
             if args.complete:
                 expected = open(os.path.join(args.reference_dir, name), "rb").read().count(b"\n") - 1

@@ -149,6 +149,14 @@ void Session::announce(msg::State state, std::int64_t step, const std::string& m
   }
 }
 
+void Session::deliver_written(double seconds) noexcept {
+  const auto deadline = Clock::now() + std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(seconds));
+  for (Endpoint* e : endpoints_) {
+    const double left = std::chrono::duration<double>(deadline - Clock::now()).count();
+    if (left <= 0.0 || !e->acknowledged_within(left)) return;
+  }
+}
+
 void Session::announce_failure(const std::string& message, bool because_of_peer) noexcept {
   try {
     announce(because_of_peer ? msg::STATE_STOPPED : msg::STATE_FAILED, last_done_, message);

@@ -78,6 +78,10 @@ class Writer : public Endpoint {
   void wait_acknowledged() override {
     session_.wait_acknowledged(writer_, std::string("topic '") + Traits::name + "'");
   }
+  bool acknowledged_within(double seconds) noexcept override {
+    return writer_->wait_for_acknowledgments(eprosima::fastrtps::Duration_t(static_cast<long double>(seconds))) ==
+           ReturnCode::RETCODE_OK;
+  }
 
  private:
   static std::vector<std::string> field_names() {

@@ -75,6 +75,8 @@ class Endpoint {
   virtual std::string unmatched() const = 0;
   // Writers: block until every matched reader acknowledged every sample.
   virtual void wait_acknowledged() {}
+  // Writers: the same, but at most `seconds` and never throwing; false if not all were.
+  virtual bool acknowledged_within(double /*seconds*/) noexcept { return true; }
 };
 
 // The signal (SIGINT/SIGTERM) received, 0 if none; set by the handler of install_signal_handlers().
@@ -135,6 +137,9 @@ class Session {
   std::int64_t last_done() const { return last_done_; }
 
   void announce(msg::State state, std::int64_t step, const std::string& message = {});
+  // Best effort, before announcing an own failure: gives the data already written at
+  // most `seconds` to be acknowledged, so that the logger records it before it stops.
+  void deliver_written(double seconds) noexcept;
   // Best effort (never throws): FAILED (or, when `because_of_peer`, STOPPED) with the
   // reason and last_done(), given a moment to be delivered.
   void announce_failure(const std::string& message, bool because_of_peer) noexcept;

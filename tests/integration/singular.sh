@@ -1,0 +1,47 @@
+#!/usr/bin/env bash
+# The gyrosphere reaching a singularity of (1.1) - |beta| -> 90 deg, and eps - delta -> 0 -
+# ends the run with a clear error, never a NaN in the files: gyro-sim exits 1 naming the
+# guard, its summary says failed; distributed, the plant exits 1 with the same error, the
+# others stop because of it (exit 2), and the logger's rows are valid, finite and
+# gyro-sim's rows. (deploy/run.sh on the first case: run_script.sh.)
+source "$(dirname "${BASH_SOURCE[0]}")/lib.sh"
+
+# scenario|the plant's error
+cases=(
+  "plant_singular|gyrosphere singular: |cos(beta)| = 6.9887265825030683e-07 is below the guard min_cos_beta = 1e-06; (1.1) cannot be solved for the rates"
+  "plant_singular_delta|gyrosphere singular: |sin(eps - delta)| = 1.7453294365310512e-10 is below the guard min_sin_eps_minus_delta = 1e-06; (1.1) cannot be solved for the rates"
+)
+for c in "${cases[@]}"; do
+  IFS='|' read -r name expected <<< "$c"
+  scenario="$SCENARIOS/$name.yaml"
+  local_dir="$WORK/$name-local"
+  code=0
+  "$BIN/gyro-sim" "$scenario" --out "$local_dir" > "$WORK/$name-local.log" 2>&1 || code=$?
+  [ "$code" -eq 1 ] || fail "$name: gyro-sim exited $code, expected 1"
+  grep -qF "$expected" "$WORK/$name-local.log" || fail "$name: gyro-sim: $(cat "$WORK/$name-local.log")"
+  check_tables "$local_dir" "$local_dir" --status failed
+
+  out="$WORK/$name-dds"
+  mkdir -p "$out/logs"
+  run_id="$(new_run_id)"
+  PID=()
+  for s in logger plant correction trajectory; do
+    extra=()
+    [ "$s" = logger ] && extra=(--out "$out")
+    start "$s" "$out/logs/$s.log" "$scenario" --domain "$DOMAIN" --run-id "$run_id" "${extra[@]}"
+  done
+  wait_all 60
+  [ "${CODE[plant]}" -eq 1 ] || fail "$name: the plant exited ${CODE[plant]}, expected 1"
+  grep -qF "gyro-plant: $expected" "$out/logs/plant.log" || fail "$name: plant: $(cat "$out/logs/plant.log")"
+  for s in trajectory correction logger; do
+    [ "${CODE[$s]}" -eq 2 ] || fail "$name: $s exited ${CODE[$s]}, expected 2"
+    grep -qF "$expected" "$out/logs/$s.log" || fail "$name: $s does not quote the plant: $(cat "$out/logs/$s.log")"
+  done
+  check_tables "$out" "$local_dir" --status failed --common-prefix
+  # Nothing the plant had published is lost: the same rows as gyro-sim (the trajectory
+  # runs ahead, so vehicle.csv may hold one step more).
+  for f in truth measurements torques; do
+    cmp "$out/$f.csv" "$local_dir/$f.csv" || fail "$name: $f.csv differs from gyro-sim's"
+  done
+  echo "$name: $(grep -m 1 -F "$expected" "$out/logs/plant.log")"
+done
