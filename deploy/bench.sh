@@ -96,8 +96,8 @@ log="$work/bench.log"
 # --- clean-up: our processes, our perf probe, shared-memory files ------------------------
 pids=()
 probe=""
-shm_before="$work/shm-before"
-ls /dev/shm > "$shm_before" 2>/dev/null || true
+shm_track_file="$work/shm-files"
+: > "$shm_track_file"
 source "$here/launch/shm.sh"
 
 stop_pids() {
@@ -113,15 +113,17 @@ stop_pids() {
   for p in "${pids[@]}"; do wait "$p" 2>/dev/null || true; done
   pids=()
 }
-# The /dev/shm files this run created that nobody uses any more.
-shm_new_unused() {
-  local in_use f
-  in_use="$(shm_in_use)"
-  for f in /dev/shm/*; do
-    [ -e "$f" ] || continue
-    grep -qxF "$(basename "$f")" "$shm_before" && continue
-    grep -qxF "$f" <<< "$in_use" || echo "$f"
-  done
+# Records the /dev/shm files our programs use (the children of our rusage wrappers),
+# so that clean-up touches only those (and the port files of our domains), never the
+# files of another run on this machine.
+track_shm() {
+  local p children=()
+  for p in "${pids[@]}"; do children+=($(pgrep -P "$p" 2>/dev/null || true)); done
+  [ ${#children[@]} -eq 0 ] || shm_track "$shm_track_file" "${children[@]}"
+}
+# Our files that still exist and that nobody uses.
+shm_ours_unused() {
+  { shm_leftovers "$shm_track_file" "$ping_domain"; shm_leftovers "$shm_track_file" "$cosim_domain"; } | sort -u
 }
 cleanup() {
   local status=$?
@@ -130,7 +132,7 @@ cleanup() {
   [ -z "$probe" ] || perf probe -q -d "$probe" > /dev/null 2>&1 || true
   fastdds shm clean > /dev/null 2>&1 || true
   local left
-  left="$(shm_new_unused)"
+  left="$(shm_ours_unused)"
   if [ -n "$left" ]; then
     echo "bench.sh: removing shared-memory files left behind: $left" >&2
     rm -f $left
@@ -157,7 +159,11 @@ wait_all() {
   why=""
   deadline=$((SECONDS + timeout))
   local -A done_code=()
+  local tick=0
   while :; do
+    # The programs open their segments at start-up: look often at first, then now and then.
+    if [ "$tick" -lt 10 ] || [ $((tick % 10)) -eq 0 ]; then track_shm; fi
+    tick=$((tick + 1))
     local running=0
     for entry in "$@"; do
       name="${entry%%=*}" pid="${entry#*=}"

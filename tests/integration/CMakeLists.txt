@@ -40,6 +40,10 @@ gyrocosim_integration_test(other_run 133 120)
 gyrocosim_integration_test(bad_scenarios 134 300)
 gyrocosim_integration_test(bad_samples 135 300)
 gyrocosim_integration_test(singular 136 120)
+# The table checker of the tests above, on damaged tables (no DDS).
+add_test(NAME integration.verify_tables_checker
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/verify_tables_test.sh ${CMAKE_CURRENT_BINARY_DIR}/verify_tables_checker)
+set_tests_properties(integration.verify_tables_checker PROPERTIES LABELS unit TIMEOUT 60)
 
 # The services' checks of samples and command lines, without DDS (GoogleTest).
 add_executable(dds_checks_test dds_checks_test.cpp)
@@ -47,3 +51,6 @@ target_compile_options(dds_checks_test PRIVATE ${GYROCOSIM_WARNINGS})
 target_link_libraries(dds_checks_test PRIVATE gyrocosim_dds GTest::gtest GTest::gtest_main)
 set_target_properties(dds_checks_test PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/tests)
 gtest_discover_tests(dds_checks_test DISCOVERY_TIMEOUT 60 PROPERTIES LABELS unit)
+
+# The soak tests live beside (tests/soak/), registered from here.
+add_subdirectory(${CMAKE_SOURCE_DIR}/tests/soak ${CMAKE_BINARY_DIR}/tests/soak)

@@ -3,7 +3,9 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdlib>
 #include <limits>
+#include <optional>
 #include <stdexcept>
 #include <string>
 #include <vector>
@@ -11,6 +13,7 @@
 #include "gyrocosim/dds/endpoints.hpp"
 #include "gyrocosim/dds/service.hpp"
 #include "gyrocosim/dds/session.hpp"
+#include "gyrocosim/dds/test_hooks.hpp"
 
 namespace gd = gyrocosim::dds;
 
@@ -126,4 +129,76 @@ TEST(CommandLine, RefusesBadValuesNamingThem) {
   EXPECT_EQ(error({}, false), "no scenario file given");
   EXPECT_EQ(error({"a.yaml", "b.yaml"}, false), "more than one scenario file: a.yaml and b.yaml");
   EXPECT_EQ(error({"s.yaml", "--domain"}, false), "--domain needs a value");
+}
+
+TEST(CommandLine, CheckNeedsNoOutputDirectory) {
+  EXPECT_TRUE(parse({"s.yaml", "--check"}, false).check);
+  EXPECT_TRUE(parse({"s.yaml", "--check"}, true).check);  // the logger: no --out needed to check
+  EXPECT_FALSE(parse({"s.yaml"}, false).check);
+}
+
+namespace {
+
+// GYROCOSIM_TEST_CORRUPT as the writer of `label` sees it.
+std::optional<gd::Corruption> corruption(const char* spec, const char* label) {
+  setenv(gd::kCorruptVariable, spec, 1);
+  std::optional<gd::Corruption> c;
+  try {
+    c = gd::corruption_for(label, {"m_zeta", "m_xstar", "m_z", "m_y1"});
+  } catch (...) {
+    unsetenv(gd::kCorruptVariable);
+    throw;
+  }
+  unsetenv(gd::kCorruptVariable);
+  return c;
+}
+
+std::string corruption_error(const char* spec) {
+  try {
+    corruption(spec, "torques");
+  } catch (const std::invalid_argument& e) {
+    return e.what();
+  }
+  return "";
+}
+
+}  // namespace
+
+TEST(TestCorruptionHook, UnsetMeansNothing) {
+  unsetenv(gd::kCorruptVariable);
+  EXPECT_FALSE(gd::corruption_for("torques", {"m_z"}).has_value());
+}
+
+TEST(TestCorruptionHook, ReadsFieldStepAndRunId) {
+  auto c = corruption("torques:300:m_z=nan", "torques");
+  ASSERT_TRUE(c.has_value());
+  EXPECT_EQ(c->step, 300);
+  EXPECT_EQ(c->field, "m_z");
+  EXPECT_TRUE(std::isnan(c->value));
+  c = corruption("torques:7:m_y1=-inf", "torques");
+  ASSERT_TRUE(c.has_value());
+  EXPECT_TRUE(std::isinf(c->value) && c->value < 0);
+  c = corruption("torques:7:m_zeta=2.5", "torques");
+  ASSERT_TRUE(c.has_value());
+  EXPECT_EQ(c->value, 2.5);
+  c = corruption("torques:300:step=302", "torques");
+  ASSERT_TRUE(c.has_value());
+  EXPECT_EQ(c->field, "step");
+  EXPECT_EQ(c->header, 302u);
+  c = corruption("torques:300:run_id=4242", "torques");
+  ASSERT_TRUE(c.has_value());
+  EXPECT_EQ(c->header, 4242u);
+  // Another topic's writer is not concerned.
+  EXPECT_FALSE(corruption("torques:300:m_z=nan", "vehicle").has_value());
+}
+
+TEST(TestCorruptionHook, RefusesMalformedValuesNamingTheVariable) {
+  EXPECT_NE(corruption_error("torques:300").find("GYROCOSIM_TEST_CORRUPT=torques:300: missing ':' or '='"),
+            std::string::npos);
+  EXPECT_NE(corruption_error("torqes:300:m_z=nan").find("unknown topic 'torqes'"), std::string::npos);
+  EXPECT_NE(corruption_error("torques:x:m_z=nan").find("STEP must be an integer >= 0"), std::string::npos);
+  EXPECT_NE(corruption_error("torques:3:m_q=nan").find("topic 'torques' has no field 'm_q'"), std::string::npos);
+  EXPECT_NE(corruption_error("torques:3:m_z=big").find("VALUE must be nan, inf, -inf or a number"),
+            std::string::npos);
+  EXPECT_NE(corruption_error("torques:3:step=1.5").find("the value of step must be an integer"), std::string::npos);
 }
