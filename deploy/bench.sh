@@ -286,11 +286,23 @@ elif [ "$(id -u)" = 0 ] && command -v perf > /dev/null 2>&1; then
     echo "bench.sh:       per-step timing: a second run with a perf uprobe on CVode in gyro-plant"
     cosim_run cosim-probe "" "$probe"
     perf script -F time --ns -i "$work/cosim-probe/plant.perf" > "$work/cosim-probe/plant.times" 2> /dev/null
-    perf probe -q -d "$probe" > /dev/null 2>&1 || true
-    probe=""
     python3 "$report" step-times "$work/cosim-probe/plant.times" \
       "perf uprobe on gyro-plant's CVode call, a second run (adds one trap per step)" "$work/cosim.steps.json"
     cp "$work/cosim-probe/run/summary.json" "$work/cosim-probe.summary.json"
+    # What one uprobe hit costs here: gyro-sim (one CVode call per step too) with and
+    # without the probe; reported beside the per-step figures, not subtracted from them.
+    calib="$work/calib-10000.yaml"
+    python3 "$report" scenario "$base_scenario" 10000 "$calib"
+    for i in 1 2 3; do
+      perf record -q -e "$probe" -o "$work/calib.perf" -- "$bin/gyro-sim" "$calib" --out "$work/calib.run" > /dev/null 2>&1 &&
+        cp "$work/calib.run/summary.json" "$work/calib.probe.$i.summary.json" &&
+        perf script -i "$work/calib.perf" 2> /dev/null | wc -l > "$work/calib.probe.$i.hits"
+      "$bin/gyro-sim" "$calib" --out "$work/calib.run" > /dev/null 2>&1 &&
+        cp "$work/calib.run/summary.json" "$work/calib.plain.$i.summary.json"
+    done
+    rm -rf "$work/calib.run" "$work/calib.perf"
+    perf probe -q -d "$probe" > /dev/null 2>&1 || true
+    probe=""
   else
     probe=""
     echo "bench.sh:       per-step timing unavailable (perf probe failed: $(tail -n 1 "$work/probe.log")): wall / steps only"

@@ -5,20 +5,21 @@
 // The run is finished only when every row is on disk and summary.json is written.
 // Crash safety: rows reach the kernel whole (CsvWriter), at the latest every 64 rows or
 // 100 ms, before every progress report, and whenever the logger waits for a sample (the
-// idle hook), so a killed logger loses at most what it took in its last ~0.1 s.
-#include <chrono>
-#include <cstdio>
-#include <filesystem>
-#include <iostream>
-#include <optional>
-#include <thread>
-
+// idle hook), so a killed logger loses at most what it took in its last ~0.1 s. When the
+// run stops (a peer failed or was lost, a bad sample, a signal) it first records every
+// sample that has already arrived, in step order, up to the first gap or bad sample.
 #include <fcntl.h>
 #include <sys/file.h>
 #include <unistd.h>
 
 #include <cerrno>
+#include <chrono>
+#include <cstdio>
 #include <cstring>
+#include <filesystem>
+#include <iostream>
+#include <optional>
+#include <thread>
 
 #include "gyrocosim/dds/endpoints.hpp"
 #include "gyrocosim/dds/service.hpp"

@@ -118,6 +118,25 @@ def median(values):
     return v[n // 2] if n % 2 else 0.5 * (v[n // 2 - 1] + v[n // 2])
 
 
+def probe_overhead(work):
+    """Cost of one uprobe hit: gyro-sim with the probe minus without, per step (medians)."""
+    with_probe, plain = [], []
+    for p in glob.glob(os.path.join(work, "calib.probe.*.summary.json")):
+        s = load(p)
+        try:
+            hits = int(open(p.replace(".summary.json", ".hits")).read().split()[0])
+        except (OSError, ValueError, IndexError):
+            continue
+        if hits == s["steps"]:  # the probe fired once per step: a valid calibration run
+            with_probe.append(s["wall_s"] / s["steps"])
+    for p in glob.glob(os.path.join(work, "calib.plain.*.summary.json")):
+        s = load(p)
+        plain.append(s["wall_s"] / s["steps"])
+    if not with_probe or not plain:
+        return None
+    return 1e6 * (median(with_probe) - median(plain))
+
+
 def read_loadavg(path):
     try:
         return [float(x) for x in open(path).read().split()[:3]]
@@ -194,6 +213,7 @@ def assemble(work, out):
     if steps_t is not None and probe_run is not None:
         # The timed run's own mean, to show what the probe costs against the main run.
         steps_t["run_wall_over_steps_us"] = 1e6 * probe_run["wall_s"] / probe_run["steps"]
+        steps_t["probe_overhead_us"] = probe_overhead(work)
     equal = open(os.path.join(work, "cosim.equal.txt")).read().strip() == "true"
 
     services = ["trajectory", "plant", "correction", "logger"]
@@ -315,6 +335,7 @@ def print_table(r):
         ("DDS round trip p50 / p99 (ping-pong)", f"{fmt(r['dds_rtt_p50_us'])} / {fmt(r['dds_rtt_p99_us'])} us"),
         ("  same, answered in the callback (inline)", f"{fmt(r['dds_rtt_inline_p50_us'])} / {fmt(r['dds_rtt_inline_p99_us'])} us"),
         ("co-simulation step p50 / p99", f"{fmt(r['cosim_step_p50_us'])} / {fmt(r['cosim_step_p99_us'])} us"),
+        ("  (the uprobe adds about, per step)", f"{fmt((r['cosim_step_timed_run'] or {}).get('probe_overhead_us'))} us"),
         ("co-simulation step mean (wall / steps)", f"{fmt(r['cosim_step_mean_us'])} us"),
         ("step p50 / RTT p50 (target <= 1.3)", fmt(r["cosim_step_p50_over_rtt_p50"], ".2f")),
         ("co-simulation steps/s, RTF at dt = %g s" % r["cosim_dt_s"],

@@ -6,14 +6,19 @@
 // gyrocosim_data_writer, gyrocosim_data_reader), same waiting scheme as the services'
 // Reader::take (take_next_sample, else wait_for_unread_message for one slice).
 //
-//   gyro-bench-pingpong --role ping|pong --domain N [--samples M] [--warmup W]
+//   gyro-bench-pingpong --role ping|pong|listen --domain N [--samples M] [--warmup W]
 //                       [--profile FILE] [--timeout S] [--wait SCHEME] [--out FILE.json]
+//                       [--listeners K] [--truth]
 //
 // ping prints the round-trip percentiles and writes them (with its CPU time) to --out.
 // --wait slice (default) is the services' scheme; the others measure alternatives:
 // spin (poll without sleeping), listener (on_data_available wakes the waiting thread),
 // inline (answer inside on_data_available, in the middleware's receive thread). Both
 // roles must use the same scheme only for inline's statistics to be meaningful.
+// To take the co-simulation's extra traffic apart: --listeners K makes ping and pong wait
+// for K passive readers (role listen, which reads every topic like gyro-logger), and
+// --truth makes ping write a second sample per round trip, to the listeners only, as the
+// plant writes the true state after the measurement. All roles get the same options.
 #include <sys/resource.h>
 
 #include <algorithm>
@@ -25,6 +30,7 @@
 #include <functional>
 #include <fstream>
 #include <iostream>
+#include <memory>
 #include <mutex>
 #include <stdexcept>
 #include <string>
@@ -54,6 +60,7 @@ using Clock = std::chrono::steady_clock;
 
 constexpr const char* kPingTopic = "gyrocosim/bench/ping";  // Measurement, ping -> pong
 constexpr const char* kPongTopic = "gyrocosim/bench/pong";  // Torques, pong -> ping
+constexpr const char* kTruthTopic = "gyrocosim/bench/truth";  // Truth, ping -> listen (--truth)
 
 struct Options {
   std::string role;
@@ -64,6 +71,8 @@ struct Options {
   double timeout_s = 30.0;
   std::string out;
   std::string wait = "slice";
+  int listeners = 0;   // passive readers of every topic (role listen), like the logger
+  bool truth = false;  // ping also writes a Truth sample per round trip, like the plant
 };
 
 long parse_long(const std::string& option, const std::string& text, long lo, long hi) {
@@ -105,14 +114,21 @@ Options parse(int argc, char** argv) {
       o.out = value();
     } else if (arg == "--wait") {
       o.wait = value();
+    } else if (arg == "--listeners") {
+      o.listeners = static_cast<int>(parse_long(arg, value(), 0, 8));
+    } else if (arg == "--truth") {
+      o.truth = true;
     } else {
       throw std::invalid_argument("unknown argument " + arg);
     }
   }
-  if (o.role != "ping" && o.role != "pong") throw std::invalid_argument("--role must be ping or pong");
+  if (o.role != "ping" && o.role != "pong" && o.role != "listen") {
+    throw std::invalid_argument("--role must be ping, pong or listen");
+  }
   if (o.wait != "slice" && o.wait != "spin" && o.wait != "listener" && o.wait != "inline") {
     throw std::invalid_argument("--wait " + o.wait + ": expected slice, spin, listener or inline");
   }
+  if (o.truth && o.wait == "inline") throw std::invalid_argument("--truth needs a --wait other than inline");
   if (o.domain < 0) throw std::invalid_argument("--domain N is required (each benchmark run uses its own domain)");
   return o;
 }
@@ -238,7 +254,7 @@ void write(fdds::DataWriter* writer, void* sample, const char* topic, std::int64
 }
 
 // Start-up: both endpoints matched (the peer's reader exists before the first write).
-void wait_matched(fdds::DataWriter* writer, fdds::DataReader* reader, double timeout_s) {
+void wait_matched(fdds::DataWriter* writer, fdds::DataReader* reader, double timeout_s, int readers) {
   const auto deadline = Clock::now() + std::chrono::duration_cast<Clock::duration>(
                                            std::chrono::duration<double>(timeout_s));
   for (;;) {
@@ -246,7 +262,7 @@ void wait_matched(fdds::DataWriter* writer, fdds::DataReader* reader, double tim
     fdds::SubscriptionMatchedStatus r;
     check(writer->get_publication_matched_status(w), "reading the writer's match status");
     check(reader->get_subscription_matched_status(r), "reading the reader's match status");
-    if (w.current_count >= 1 && r.current_count >= 1) return;
+    if (w.current_count >= readers && r.current_count >= 1) return;
     if (Clock::now() > deadline) {
       throw DdsError("the other role did not appear within " + std::to_string(timeout_s) + " s");
     }
@@ -323,8 +339,33 @@ class InlineLoop {
   std::string error_;
 };
 
+// role listen: a passive reader of every topic that takes the samples of each round trip
+// in order, and, like gyro-logger, lets a few accumulate when the last one is not there.
+int listen(const Options& o) {
+  Participant participant(o.domain, "gyro-bench-pingpong-listen");
+  Reader ping_reader(participant, kPingTopic, fdds::TypeSupport(new gyrocosim::msg::MeasurementPubSubType()), nullptr);
+  Reader pong_reader(participant, kPongTopic, fdds::TypeSupport(new gyrocosim::msg::TorquesPubSubType()), nullptr);
+  std::unique_ptr<Reader> truth_reader;
+  if (o.truth) {
+    truth_reader = std::make_unique<Reader>(participant, kTruthTopic,
+                                            fdds::TypeSupport(new gyrocosim::msg::TruthPubSubType()), nullptr);
+  }
+  const auto timeout = std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(o.timeout_s));
+  const long total = o.warmup + o.samples;
+  for (std::int64_t k = 0; k < total; ++k) {
+    if (pong_reader.get()->get_unread_count() == 0) std::this_thread::sleep_for(std::chrono::milliseconds(2));
+    take<gyrocosim::msg::Measurement>(ping_reader.get(), nullptr, "slice", k, Clock::now() + timeout, kPingTopic);
+    if (truth_reader) {
+      take<gyrocosim::msg::Truth>(truth_reader->get(), nullptr, "slice", k, Clock::now() + timeout, kTruthTopic);
+    }
+    take<gyrocosim::msg::Torques>(pong_reader.get(), nullptr, "slice", k, Clock::now() + timeout, kPongTopic);
+  }
+  return 0;
+}
+
 int run(const Options& o) {
   gyrocosim::dds::load_profiles(o.profile);
+  if (o.role == "listen") return listen(o);
   Participant participant(o.domain, "gyro-bench-pingpong-" + o.role);
   const bool ping = o.role == "ping";
   fdds::TypeSupport ping_type(new gyrocosim::msg::MeasurementPubSubType());
@@ -371,7 +412,13 @@ int run(const Options& o) {
   }
   Reader reader(participant, ping ? kPongTopic : kPingTopic, ping ? pong_type : ping_type,
                 use_listener ? &arrivals : nullptr);
-  wait_matched(writer.get(), reader.get(), o.timeout_s);
+  wait_matched(writer.get(), reader.get(), o.timeout_s, 1 + o.listeners);
+  std::unique_ptr<Writer> truth_writer;
+  if (ping && o.truth) {
+    truth_writer = std::make_unique<Writer>(participant, kTruthTopic,
+                                            fdds::TypeSupport(new gyrocosim::msg::TruthPubSubType()));
+    wait_matched(truth_writer.get()->get(), reader.get(), o.timeout_s, o.listeners);
+  }
 
   const auto timeout = std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(o.timeout_s));
   const double cpu0 = cpu_seconds();
@@ -389,6 +436,12 @@ int run(const Options& o) {
         gyrocosim::msg::Measurement m = make_ping(k);
         const auto t0 = Clock::now();
         write(writer.get(), &m, kPingTopic, k);
+        if (truth_writer) {
+          gyrocosim::msg::Truth x;
+          x.step(k);
+          x.alpha(m.beta());
+          write(truth_writer->get(), &x, kTruthTopic, k);
+        }
         take<gyrocosim::msg::Torques>(reader.get(), &arrivals, o.wait, k, Clock::now() + timeout, kPongTopic);
         const auto t1 = Clock::now();
         if (k >= o.warmup) rtt_us.push_back(std::chrono::duration<double, std::micro>(t1 - t0).count());
@@ -436,8 +489,9 @@ int main(int argc, char** argv) {
     options = parse(argc, argv);
   } catch (const std::invalid_argument& e) {
     std::cerr << "gyro-bench-pingpong: " << e.what()
-              << "\nusage: gyro-bench-pingpong --role ping|pong --domain N [--samples M] [--warmup W]"
-                 " [--profile FILE] [--timeout S] [--wait slice|spin|listener|inline] [--out FILE.json]\n";
+              << "\nusage: gyro-bench-pingpong --role ping|pong|listen --domain N [--samples M] [--warmup W]"
+                 " [--profile FILE] [--timeout S] [--wait slice|spin|listener|inline] [--out FILE.json]"
+                 " [--listeners K] [--truth]\n";
     return 2;
   }
   try {

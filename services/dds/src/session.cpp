@@ -379,12 +379,14 @@ void Session::start() {
   started_ = true;
 }
 
-// A service cannot be late for its own run: no peer can report progress (the logger's
-// RUNNING, anyone's DONE) before every member published step 0. So a service that sees
-// it at start-up is a second instance joining a run under way, which it must not enter.
+// A service cannot be late for its own run: the logger cannot report a recorded step
+// (RUNNING or FINISHED with a step >= 0) before every member published step 0. So a
+// service that sees one at start-up is a second instance joining a run under way. (Not
+// DONE: the trajectory may finish a short run before a slow member has started.)
 void Session::refuse_if_under_way() const {
   for (const Peer& p : peers_) {
-    if (p.state == msg::STATE_RUNNING || p.state == msg::STATE_DONE || p.state == msg::STATE_FINISHED) {
+    const bool recorded = p.state == msg::STATE_RUNNING || p.state == msg::STATE_FINISHED;
+    if (p.role == msg::ROLE_LOGGER && recorded && p.step >= 0) {
       throw std::runtime_error("run " + hex(config_.run_id) + " on domain " + std::to_string(config_.domain) +
                                " is already under way (" + role_name(p.role) + " (" + p.instance + ") is " +
                                state_name(p.state) + " at step " + std::to_string(p.step) + "): this " +

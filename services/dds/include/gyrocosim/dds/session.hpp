@@ -5,8 +5,9 @@
 // start-up  every service creates all its endpoints, announces STARTING, and announces
 //           READY once each of its writers has matched the readers it expects and each
 //           of its readers has matched its one writer. It starts when all four roles are
-//           READY with the same protocol version, run id and scenario hash, or fails
-//           after cosim.peer_timeout naming the services it did not see.
+//           READY with the same protocol version, run id and scenario hash (and it has
+//           the last sample of every status writer it matched), or fails after
+//           cosim.peer_timeout naming the services it did not see.
 // each step see services/*/main.cpp: every sample carries run id and step, and a service
 //           takes step k of a topic only after step k-1 (a gap, a repeat, another run or
 //           a non-finite value is an error naming topic, step and field). The logger
@@ -20,11 +21,18 @@
 //           writer loses liveliness (MANUAL_BY_TOPIC, asserted by the main thread's
 //           waits, takes and writes; lease cosim.liveliness_timeout) or leaves before FINISHED
 //           is lost. Either stops every other service (PeerError), which announces
-//           STOPPED passing the first failure on unchanged.
-// intruders a second instance of a role refuses to join a run that has one (and the
-//           run ignores it and goes on). A service of another run id on the domain stops
-//           the run with an error naming both runs (fail safe: its endpoints match this
-//           run's; runs are isolated by domain). Every sample's run id is checked too.
+//           STOPPED passing the first failure on unchanged. A service that fails
+//           first gives what it wrote up to 1 s to be acknowledged (so the logger gets it).
+// intruders a second instance of a role refuses to join a run that has one, or a run
+//           under way (the logger has recorded a step: impossible before a member's
+//           step 0); the run ignores it and goes on. Should one
+//           get past start-up all the same (discovery showed it the others before the
+//           instance that has its role), the readers take samples only from the
+//           participants of the run's members (from_member), so nothing of it is mixed
+//           in. A service of another run id on the domain stops the run with an error
+//           naming both runs (fail safe: its endpoints match this run's, and a reader
+//           that never takes would in the end block this run's reliable writers; runs
+//           are isolated by domain). Every sample's run id is checked too.
 #include <atomic>
 #include <chrono>
 #include <cstdint>
