@@ -17,6 +17,7 @@
 # beside it, in bench-work/). --quick: 10,000 steps, 2,000 round trips, short kernel
 # runs and 10^3..10^5 steps scaling, for CI (well under a minute).
 # GYROCOSIM_BIN_DIR=dir uses the programs there and skips the build (else: build/, Release).
+# GYROCOSIM_BENCH_NO_PROBE=1 skips the uprobe run (then only wall / steps per step).
 # Leaves no process, no perf probe and no Fast DDS shared-memory file behind.
 set -euo pipefail
 
@@ -278,7 +279,7 @@ python3 -c "import json,sys; s=json.load(open(sys.argv[1])); print(f\"  {s['step
 
 if [ -s "$work/cosim/step-times.txt" ]; then
   python3 "$report" step-times "$work/cosim/step-times.txt" "gyro-plant GYROCOSIM_STEP_TIMES" "$work/cosim.steps.json"
-elif [ "$(id -u)" = 0 ] && command -v perf > /dev/null 2>&1; then
+elif [ -z "${GYROCOSIM_BENCH_NO_PROBE:-}" ] && [ "$(id -u)" = 0 ] && command -v perf > /dev/null 2>&1; then
   # The plant calls CVode exactly once per step: a uprobe on it timestamps every step.
   cvode_lib="$(ldd "$bin/gyro-plant" | awk '/libsundials_cvode/ {print $3}')"
   probe="gyrocosim_bench:step_$$"
@@ -308,7 +309,8 @@ elif [ "$(id -u)" = 0 ] && command -v perf > /dev/null 2>&1; then
     echo "bench.sh:       per-step timing unavailable (perf probe failed: $(tail -n 1 "$work/probe.log")): wall / steps only"
   fi
 else
-  echo "bench.sh:       per-step timing unavailable (gyro-plant writes no GYROCOSIM_STEP_TIMES; perf needs root): wall / steps only"
+  echo "bench.sh:       per-step timing unavailable (gyro-plant writes no GYROCOSIM_STEP_TIMES; perf needs root;" \
+       "GYROCOSIM_BENCH_NO_PROBE disables it): wall / steps only"
 fi
 
 # --- 4. gyro-sim ---------------------------------------------------------------------------

@@ -113,6 +113,14 @@ clean_shm() {
   [ -z "$left" ] || { echo "run.sh: could not remove: $left" >&2; return 1; }
 }
 
+# Port files of this domain that nobody uses (left by a run that crashed): a service of
+# this run that opens one could read a stale message of that run from it. Removed first.
+stale="$(shm_leftovers /dev/null "$domain")"
+if [ -n "$stale" ]; then
+  echo "run.sh: removing $(wc -l <<< "$stale") stale Fast DDS shared-memory file(s) of domain $domain" >&2
+  rm -f $stale
+fi
+
 on_signal() {
   trap - INT TERM
   echo >&2

@@ -4,8 +4,7 @@
 # build-asan/ and runs the unit and integration tests there (not the soak and benchmark
 # tests: they measure time and memory, which the sanitizers change).
 # Usage: deploy/test.sh [extra ctest arguments for both stages, e.g. -R plant -L unit]
-#   GYROCOSIM_SANITIZE_STAGE=1 adds the sanitizer stage (off by default until it has passed
-#   on a clean machine; see issue 5).
+#   GYROCOSIM_SANITIZE_STAGE=0 leaves the sanitizer stage out.
 set -euo pipefail
 repo="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 "$repo/deploy/setup.sh"
@@ -17,7 +16,7 @@ cmake --build "$repo/build" -j"$jobs"
 # Tests labelled known_failing are listed in tests/integration/CMakeLists.txt (open work).
 (cd "$repo/build" && ctest --output-on-failure -j"$jobs" --timeout 900 -LE known_failing "$@")
 echo "test.sh: Release suite passed in $(($(date +%s) - begin)) s"
-[ "${GYROCOSIM_SANITIZE_STAGE:-0}" = 1 ] || exit 0
+[ "${GYROCOSIM_SANITIZE_STAGE:-1}" = 1 ] || exit 0
 
 begin=$(date +%s)
 asan="$repo/build-asan"
@@ -25,16 +24,15 @@ cmake -S "$repo" -B "$asan" -DCMAKE_BUILD_TYPE=Release -DGYROCOSIM_SANITIZE=ON >
   { cat "$repo/build-asan.configure.log"; exit 1; }
 cmake --build "$asan" -j"$jobs"
 # Every report goes to a file (log_path), so that none can hide behind a test that expects
-# a non-zero exit; any file there fails the stage. detect_leaks=0: LeakSanitizer reports
-# Fast DDS 2.9's own allocations still held by its static singletons (the participant
-# factory, the type and log registries) at exit, in every program that creates a
-# participant; the project's own heap errors (overflow, use after free, double free) are
-# still fatal, and leaks in the cores are caught by the unit tests, which create no
-# participant (LSan is on for them: see below).
+# a non-zero exit; any file there fails the stage. LeakSanitizer stays on.
+# new_delete_type_mismatch=0: Fast DDS 2.9.1 itself (libfastrtps, not built here) deletes
+# the StatisticsWriterImpl it allocates through a base of another size in
+# ~RTPSWriter, on every data writer it deletes; the project's own code is kept free of
+# that class of bug at compile time (-Wdelete-non-virtual-dtor in -Wall, -Werror).
 reports="$asan/sanitizer-reports"
 rm -rf "$reports" && mkdir -p "$reports"
 export UBSAN_OPTIONS="print_stacktrace=1:halt_on_error=1:log_path=$reports/ubsan"
-export ASAN_OPTIONS="detect_leaks=0:abort_on_error=0:log_path=$reports/asan"
+export ASAN_OPTIONS="new_delete_type_mismatch=0:log_path=$reports/asan"
 status=0
 (cd "$asan" && ctest --output-on-failure -j"$jobs" --timeout 900 -L 'unit|integration' -LE 'soak|bench|known_failing' "$@") ||
   status=$?

@@ -30,6 +30,9 @@ namespace gyrocosim {
 namespace {
 using Clock = std::chrono::steady_clock;
 constexpr std::chrono::milliseconds kBatchWait{2};
+// After a failure, how long the logger waits at most for the others' last samples (they
+// give theirs up to 1 s to be acknowledged before they announce why they stopped).
+constexpr std::chrono::milliseconds kSettleTime{2500};
 
 // "t = 312.4 / 900.0 s  RTF 85.2  ETA 7 s" on one terminal line, at most twice a second.
 class ProgressLine {
@@ -163,7 +166,30 @@ void run(dds::ServiceContext& context) {
     return true;
   };
 
-  session.start();
+  // How the run ended, into summary.json (after the tables are closed).
+  auto write_failure = [&](const std::exception& e) {
+    tables->close();
+    record();
+    // Interrupted also when a peer's report of its own SIGINT/SIGTERM came in first.
+    const bool interrupted = dynamic_cast<const dds::Interrupted*>(&e) != nullptr || dds::pending_signal() != 0;
+    summary.status = interrupted ? "interrupted" : "failed";
+    summary.error = e.what();
+    output::write_summary(dir, scenario, summary);
+  };
+  try {
+    session.start();
+  } catch (const std::exception& e) {
+    // A refusal (a second logger, a run under way: plain runtime_error) must not touch the
+    // files; any other start-up failure ends this run, and the run directory says so.
+    const bool ends_run = dynamic_cast<const dds::PeerError*>(&e) != nullptr ||
+                          dynamic_cast<const dds::Interrupted*>(&e) != nullptr ||
+                          dynamic_cast<const dds::DdsError*>(&e) != nullptr;
+    if (ends_run) {
+      tables.emplace(dir);
+      write_failure(e);
+    }
+    throw;
+  }
   // Only now, with this logger accepted into the run: a second logger that tries to join
   // a running run refuses itself in start() and so never truncates the files.
   tables.emplace(dir);
@@ -188,22 +214,23 @@ void run(dds::ServiceContext& context) {
     }
     tables->close();
   } catch (const std::exception& e) {
-    // The run is over, but what has arrived is recorded: every sample already in the
-    // readers' histories, in step order, up to the first gap or bad sample. Then the
-    // summary says how the run ended.
+    // The run is over, but what the others published is recorded: every sample that has
+    // arrived or arrives until each of them is gone or has said why it stopped (each
+    // first gives what it wrote up to 1 s to be acknowledged), in step order, up to the
+    // first gap or bad sample; at most kSettleTime. Then the summary says how it ended.
     progress.end();
+    const auto settle_until = Clock::now() + kSettleTime;
     try {
+      for (;;) {
+        while (k <= last && record_step(k, false)) ++k;
+        if (k > last || session.others_settled() || Clock::now() >= settle_until) break;
+        session.settle(std::chrono::milliseconds(20));
+      }
       while (k <= last && record_step(k, false)) ++k;
     } catch (const std::exception& drain_error) {
       std::cerr << "gyro-logger: recorded what had arrived up to: " << drain_error.what() << "\n";
     }
-    tables->close();
-    record();
-    // Interrupted also when a peer's report of its own SIGINT/SIGTERM came in first.
-    const bool interrupted = dynamic_cast<const dds::Interrupted*>(&e) != nullptr || dds::pending_signal() != 0;
-    summary.status = interrupted ? "interrupted" : "failed";
-    summary.error = e.what();
-    output::write_summary(dir, scenario, summary);
+    write_failure(e);
     throw;
   }
   record();

@@ -22,6 +22,7 @@
 #include <sys/resource.h>
 
 #include <algorithm>
+#include <atomic>
 #include <chrono>
 #include <cmath>
 #include <cstdint>
@@ -260,8 +261,9 @@ void wait_matched(fdds::DataWriter* writer, fdds::DataReader* reader, double tim
   for (;;) {
     fdds::PublicationMatchedStatus w;
     fdds::SubscriptionMatchedStatus r;
+    r.current_count = 1;  // no reader given: only the writer's matches count
     check(writer->get_publication_matched_status(w), "reading the writer's match status");
-    check(reader->get_subscription_matched_status(r), "reading the reader's match status");
+    if (reader != nullptr) check(reader->get_subscription_matched_status(r), "reading the reader's match status");
     if (w.current_count >= readers && r.current_count >= 1) return;
     if (Clock::now() > deadline) {
       throw DdsError("the other role did not appear within " + std::to_string(timeout_s) + " s");
@@ -410,6 +412,10 @@ int run(const Options& o) {
       }
     };
   }
+  // An inline pong answers in the callback as soon as a sample arrives: its writer must
+  // have matched ping's reader before (a VOLATILE answer written earlier would never reach
+  // it), so its reader, which ping waits for before its first write, comes after.
+  if (!ping && o.wait == "inline") wait_matched(writer.get(), nullptr, o.timeout_s, 1 + o.listeners);
   Reader reader(participant, ping ? kPongTopic : kPingTopic, ping ? pong_type : ping_type,
                 use_listener ? &arrivals : nullptr);
   wait_matched(writer.get(), reader.get(), o.timeout_s, 1 + o.listeners);
@@ -417,9 +423,13 @@ int run(const Options& o) {
   if (ping && o.truth) {
     truth_writer = std::make_unique<Writer>(participant, kTruthTopic,
                                             fdds::TypeSupport(new gyrocosim::msg::TruthPubSubType()));
-    wait_matched(truth_writer.get()->get(), reader.get(), o.timeout_s, o.listeners);
+    wait_matched(truth_writer->get(), reader.get(), o.timeout_s, o.listeners);
   }
 
+  // Each side saw its own matches; give the other side's discovery a moment to see them
+  // too, so that ping's first VOLATILE sample is not written before pong's reader knows
+  // ping's writer (the services have their READY handshake for this).
+  std::this_thread::sleep_for(std::chrono::milliseconds(250));
   const auto timeout = std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(o.timeout_s));
   const double cpu0 = cpu_seconds();
   const auto wall0 = Clock::now();

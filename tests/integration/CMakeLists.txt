@@ -55,9 +55,3 @@ gtest_discover_tests(dds_checks_test DISCOVERY_TIMEOUT 60 PROPERTIES LABELS unit
 # The soak tests live beside (tests/soak/), registered from here.
 add_subdirectory(${CMAKE_SOURCE_DIR}/tests/soak ${CMAKE_BINARY_DIR}/tests/soak)
 
-# Known failing (issue 5 is open): under 30 % loss a service can take a peer's departure for a
-# loss at the very end of the run; after a bad sample the logger can stop before it drained
-# every sample it had received; a plant that fails at step 0 can leave shared-memory files.
-# They run with `ctest -L known_failing` and are left out of deploy/test.sh until fixed.
-set_tests_properties(integration.packet_loss_30 integration.bad_samples integration.singular
-                     PROPERTIES LABELS "integration;known_failing")

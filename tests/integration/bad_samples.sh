@@ -37,6 +37,7 @@ for c in "${cases[@]}"; do
     unset GYROCOSIM_TEST_CORRUPT
   done
   wait_all 120
+  clean_run_shm
   grep -q "TEST ONLY (GYROCOSIM_TEST_CORRUPT): sending a corrupted sample" "$out/logs/$sender.log" ||
     fail "$corruption: $sender did not corrupt the sample: $(cat "$out/logs/$sender.log")"
   [ "${CODE[$receiver]}" -eq 1 ] || fail "$corruption: $receiver exited ${CODE[$receiver]}, expected 1: $(cat "$out/logs/$receiver.log")"

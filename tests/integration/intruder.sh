@@ -38,6 +38,7 @@ for s in correction trajectory logger logger-same-dir; do
   intruder_code[$s]=$c
 done
 wait_all 120
+clean_run_shm
 for s in correction trajectory logger logger-same-dir; do
   log="$WORK/intruder-$s.log"
   echo "second $s: $(cat "$log")"

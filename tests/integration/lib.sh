@@ -193,14 +193,17 @@ open(dst, "w").write(text)
 PY
 }
 
-# clean_killed_shm: after this test SIGKILLed services itself (not through run.sh, which
-# cleans up), removes the /dev/shm files they left that nobody uses any more, as
-# deploy/run.sh does (fastdds shm clean, then the run's own files); fails if any stays.
-clean_killed_shm() {
+# clean_run_shm: after a run whose services were killed or stopped on a failure, removes
+# the /dev/shm files of this test that nobody uses any more, as deploy/run.sh does after
+# every run (fastdds shm clean, then the run's own files); fails if any stays. Fast DDS
+# leaves the files of a killed participant, and now and then port files when several
+# participants go away at the same moment; left on the domain, a port file can even
+# hand a stale message of the last run to the next participant that opens it.
+clean_run_shm() {
   local left
   left="$(shm_leftovers "$SHM_TRACK" "$DOMAIN")"
   [ -z "$left" ] && return 0
-  echo "removing $(wc -l <<< "$left") /dev/shm file(s) left by the killed services"
+  echo "removing $(wc -l <<< "$left") /dev/shm file(s) left by the stopped services"
   fastdds shm clean > /dev/null 2>&1 || true
   left="$(shm_leftovers "$SHM_TRACK" "$DOMAIN")"
   [ -z "$left" ] || rm -f $left

@@ -24,7 +24,7 @@ sleep 0.8   # the loop stops; the lease (2 s) has not run out yet
 kill -KILL "${PID[logger]}"
 kill -KILL "${PID[correction]}"
 wait_all 30
-clean_killed_shm
+clean_run_shm
 [ "${CODE[logger]}" -eq 137 ] || fail "the logger exited with ${CODE[logger]}, expected 137 (SIGKILL)"
 for s in plant trajectory; do
   [ "${CODE[$s]}" -eq 2 ] || fail "$s exited with ${CODE[$s]}, expected 2: $(cat "$out/logs/$s.log")"

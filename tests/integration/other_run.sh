@@ -29,6 +29,7 @@ PID[intruder]=$!
 ALL_PIDS+=($!)
 shm_track "$SHM_TRACK" "$!"
 wait_all 60
+clean_run_shm
 ours="$(printf '0x%x' "$run_id")"
 theirs="$(printf '0x%x' "$other_id")"
 echo "intruder: $(cat "$WORK/intruder.log")"

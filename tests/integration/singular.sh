@@ -31,6 +31,7 @@ for c in "${cases[@]}"; do
     start "$s" "$out/logs/$s.log" "$scenario" --domain "$DOMAIN" --run-id "$run_id" "${extra[@]}"
   done
   wait_all 60
+  clean_run_shm
   [ "${CODE[plant]}" -eq 1 ] || fail "$name: the plant exited ${CODE[plant]}, expected 1"
   grep -qF "gyro-plant: $expected" "$out/logs/plant.log" || fail "$name: plant: $(cat "$out/logs/plant.log")"
   for s in trajectory correction logger; do

@@ -18,8 +18,3 @@ gyrocosim_security_test(equivalence 154)
 gyrocosim_security_test(no_certificate 157)
 gyrocosim_security_test(forged_certificate 158)
 gyrocosim_security_test(not_permitted 159)
-
-# Flaky under load (issue 7 stays open): with the forged-certificate intruder retrying its
-# handshake, the plant's secure discovery once took longer than the 30 s peer timeout on a
-# busy machine. Run it with `ctest -L known_failing`; left out of deploy/test.sh until fixed.
-set_tests_properties(security.forged_certificate PROPERTIES LABELS "security;known_failing")

@@ -2,9 +2,11 @@
 # An intruder that impersonates the correction computer: a certificate with the very subject
 # "CN=gyrocosim-correction", but from a CA of its own (made by the same make-certs.sh, so
 # the CA even has the same name), with governance and permissions signed by that CA. Its
-# participant starts (its own material is consistent), publishes torques with the run's
-# id and steps throughout a secure co-simulation, and fails authentication with every
-# service: no endpoint matched, no sample received, and the run equals gyro-sim.
+# participant starts (its own material is consistent) once a secure co-simulation (paced
+# at 30x real time) is under way, publishes torques with the run's id and steps for the
+# rest of it, and fails authentication with every service: no endpoint matched, no
+# sample received, and the run equals gyro-sim.
+SECURE_PACE=30
 source "$(dirname "${BASH_SOURCE[0]}")/lib.sh"
 
 rogue="$WORK/rogue-certs"
@@ -17,8 +19,9 @@ grep -q "CN = gyrocosim-correction" <(openssl x509 -in "$rogue/correction/cert.p
 
 run_id="$(new_run_id)"
 out="$WORK/secure"
-intruder_start "$WORK/intruder.xml" "$run_id"
 secure_cosim "$out" "$run_id"
+under_way "$out"
+intruder_start "$WORK/intruder.xml" "$run_id"
 wait_for 240 "${COSIM_NAMES[@]}"
 intruder_stop
 expect participant = created

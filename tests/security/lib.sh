@@ -10,6 +10,13 @@ RENDER="$REPO/deploy/security/secure-profile.py"
 # The real deployment's security material, and the gyro-sim reference with its steps and dt.
 CERTS="$WORK/certs"
 make_certs "$CERTS"
+# SECURE_PACE=F (set before sourcing): the scenario paced at F x real time, so that an
+# intruder started once the run is under way (under_way) has seconds of it to attack.
+if [ -n "${SECURE_PACE:-}" ]; then
+  sed "s/pace: fast/pace: $SECURE_PACE/" "$SCENARIO" > "$WORK/paced.yaml"
+  grep -q "pace: $SECURE_PACE," "$WORK/paced.yaml" || fail "could not pace $SCENARIO"
+  SCENARIO="$WORK/paced.yaml"
+fi
 reference "$WORK/reference"
 STEPS="$(python3 -c "import json,sys; print(json.load(open(sys.argv[1]))['steps'])" "$WORK/reference/summary.json")"
 DT_NS="$(python3 -c "import json,sys; print(json.load(open(sys.argv[1]))['configuration']['cosim']['dt_ns'])" \
@@ -19,6 +26,20 @@ DT_NS="$(python3 -c "import json,sys; print(json.load(open(sys.argv[1]))['config
 # of CERTS, started through their launch scripts.
 secure_cosim() {
   cosim "$1" "$2" GYROCOSIM_PROFILE=secure GYROCOSIM_SECURITY_DIR="$CERTS"
+}
+
+# under_way OUT_DIR: returns once the logger of the cosim writing OUT_DIR has recorded
+# 100 steps: the secure handshakes among the services are over.
+under_way() {
+  local t n
+  for t in $(seq 600); do
+    [ -f "$1/truth.csv" ] && [ "$(wc -l < "$1/truth.csv")" -gt 100 ] && return 0
+    for n in "${COSIM_NAMES[@]}"; do
+      exited "${PID[$n]}" && { tail -n 5 "$1"/logs/*.log >&2; fail "$n stopped before the run was under way"; }
+    done
+    sleep 0.1
+  done
+  fail "the run writing $1 had not recorded 100 steps after 60 s"
 }
 
 # render OUT_FILE ARGS...: a secure profile (secure.xml) for a participant of the tests,

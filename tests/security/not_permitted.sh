@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
 # Participants with a valid certificate of the deployment's CA but no permission to publish
-# torques, during a secure co-simulation:
+# torques, started once a secure co-simulation (paced at 30x real time) is under way:
 # 1. the logger's own identity and signed permissions (the logger may only subscribe):
 #    it is authenticated by the services, but Fast DDS refuses to create its torques
 #    writer (the local access-control check), so it cannot publish at all;
@@ -8,13 +8,15 @@
 #    by a CA of its own: its writer is created locally, but every service rejects the
 #    forged permissions (logged as such), so it matches nothing and receives nothing.
 # In both, the run equals gyro-sim bit for bit.
+SECURE_PACE=30
 source "$(dirname "${BASH_SOURCE[0]}")/lib.sh"
 
 render "$WORK/logger-identity.xml" --security-dir "$CERTS" --identity logger
 run_id="$(new_run_id)"
 out="$WORK/logger-identity"
-intruder_start "$WORK/logger-identity.xml" "$run_id"
 secure_cosim "$out" "$run_id"
+under_way "$out"
+intruder_start "$WORK/logger-identity.xml" "$run_id"
 wait_for 240 "${COSIM_NAMES[@]}"
 intruder_stop
 expect participant = created
@@ -39,8 +41,9 @@ render "$WORK/self-granted-profile.xml" --security-dir "$CERTS" --identity logge
   --permissions-ca "$rogue/ca/ca.cert.pem" --governance "$rogue/governance.p7s" --permissions "$WORK/self-granted.p7s"
 run_id="$(new_run_id)"
 out="$WORK/self-granted"
-intruder_start "$WORK/self-granted-profile.xml" "$run_id"
 secure_cosim "$out" "$run_id"
+under_way "$out"
+intruder_start "$WORK/self-granted-profile.xml" "$run_id"
 wait_for 240 "${COSIM_NAMES[@]}"
 intruder_stop
 expect participant = created

@@ -164,7 +164,7 @@ int service_main(int argc, char** argv, msg::Role role, const char* program, con
     body(context);
     return 0;
   } catch (const PeerError& e) {
-    std::cerr << program << ": stopped: " << e.what() << progress() << "\n";
+    // Already said when it was detected (Session::stop_because).
     session->announce_failure(e.what(), true);
     return kExitPeerFailed;
   } catch (const Interrupted& e) {
@@ -173,9 +173,6 @@ int service_main(int argc, char** argv, msg::Role role, const char* program, con
     return 128 + e.signal_number();
   } catch (const std::exception& e) {
     std::cerr << program << ": " << e.what() << progress() << "\n";
-    // What this service published before it failed is valid: let it reach the logger
-    // before the others stop (at most 1 s; a lost reader would never acknowledge).
-    session->deliver_written(1.0);
     session->announce_failure(std::string(program) + ": " + e.what(), false);
     return kExitFailed;
   }

@@ -149,12 +149,11 @@ void Session::announce(msg::State state, std::int64_t step, const std::string& m
   }
 }
 
-void Session::deliver_written(double seconds) noexcept {
-  const auto deadline = Clock::now() + std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(seconds));
-  for (Endpoint* e : endpoints_) {
-    const double left = std::chrono::duration<double>(deadline - Clock::now()).count();
-    if (left <= 0.0 || !e->acknowledged_within(left)) return;
-  }
+void Session::deliver_before_teardown(fdds::DataWriter* writer) noexcept {
+  const auto now = Clock::now();
+  if (delivery_deadline_ == Clock::time_point{}) delivery_deadline_ = now + std::chrono::seconds(1);
+  const double left = std::chrono::duration<double>(delivery_deadline_ - now).count();
+  if (left > 0.0) writer->wait_for_acknowledgments(eprosima::fastrtps::Duration_t(static_cast<long double>(left)));
 }
 
 void Session::announce_failure(const std::string& message, bool because_of_peer) noexcept {
@@ -231,11 +230,11 @@ void Session::take_status() {
     it->state = status.state();
     it->step = status.step();
     it->handle = info.publication_handle;
-    if (status.state() == msg::STATE_STOPPED) throw PeerError(status.message().to_string());
+    if (status.state() == msg::STATE_STOPPED) stop_because(status.message().to_string());
     if (status.state() == msg::STATE_FAILED) {
       const std::string when =
-          status.step() < 0 ? "during start-up" : "after step " + std::to_string(status.step());
-      throw PeerError("service " + who + " failed " + when + ": " + status.message().to_string());
+          status.step() < 0 ? "before completing any step" : "after step " + std::to_string(status.step());
+      stop_because("service " + who + " failed " + when + ": " + status.message().to_string());
     }
     if (status.role() == msg::ROLE_LOGGER) {
       if (status.state() == msg::STATE_RUNNING || status.state() == msg::STATE_FINISHED) {
@@ -252,6 +251,12 @@ void Session::check_lost() {
     if (finished_) continue;
     auto it = std::find_if(peers_.begin(), peers_.end(), [&](const Peer& p) { return p.handle == lost.handle; });
     if (it == peers_.end()) continue;  // never took part (or this service itself)
+    // A service that announced DONE had every sample acknowledged and leaves only once it
+    // has the logger's FINISHED, which may still be on its way here (a lossy network).
+    if (it->state == msg::STATE_DONE && !lost.liveliness) {
+      it->lost = true;
+      continue;
+    }
     std::ostringstream text;
     text << "lost service " << role_name(it->role) << " (" << it->instance << "): ";
     if (lost.liveliness) {
@@ -265,7 +270,54 @@ void Session::check_lost() {
     // The last step of the run known to be complete: all its samples recorded.
     const std::int64_t recorded = config_.role == msg::ROLE_LOGGER ? last_done_ : logger_step_;
     if (recorded >= 0) text << "; the logger has recorded every step up to " << recorded;
-    throw PeerError(text.str());
+    it->lost = true;
+    stop_because(text.str());
+  }
+}
+
+void Session::stop_because(const std::string& reason) {
+  // Said now, when it is detected: the way out (deliveries, the logger's last samples)
+  // may take a moment more.
+  std::cerr << config_.program << ": stopped: " << reason
+            << (last_done_ >= 0 ? " (this service completed every step up to " + std::to_string(last_done_) + ")"
+                                : std::string(" (this service completed no step)"))
+            << "\n";
+  throw PeerError(reason);
+}
+
+bool Session::others_settled() const {
+  for (msg::Role role : kRoles) {
+    if (role == config_.role) continue;
+    const Peer* p = find_peer(role);
+    const bool gone = p == nullptr || p->lost || p->state == msg::STATE_FAILED || p->state == msg::STATE_STOPPED ||
+                      p->state == msg::STATE_DONE || p->state == msg::STATE_FINISHED;
+    if (!gone) return false;
+  }
+  return true;
+}
+
+void Session::settle(std::chrono::milliseconds wait) noexcept {
+  try {
+    status_reader_->wait_for_unread_message(
+        eprosima::fastrtps::Duration_t(0, static_cast<std::uint32_t>(wait.count() * 1000000)));
+    msg::Status status;
+    fdds::SampleInfo info;
+    while (status_reader_->take_next_sample(&status, &info) == ReturnCode::RETCODE_OK) {
+      if (!info.valid_data) continue;
+      const std::string instance = status.instance().to_string();
+      for (Peer& p : peers_) {
+        if (p.instance == instance) p.state = status.state();
+      }
+    }
+    if (listener_->pending()) {
+      for (const auto& lost : listener_->drain()) {
+        for (Peer& p : peers_) {
+          if (p.handle == lost.handle) p.lost = true;
+        }
+      }
+    }
+  } catch (const std::exception& e) {
+    std::cerr << config_.program << ": warning: reading the status topic after the failure: " << e.what() << "\n";
   }
 }
 

@@ -5,6 +5,7 @@
 // (they are deleted first).
 #include <cmath>
 #include <cstdint>
+#include <exception>
 #include <optional>
 #include <string>
 #include <vector>
@@ -52,6 +53,7 @@ class Writer : public Endpoint {
     session_.add(this);
   }
   ~Writer() override {
+    if (std::uncaught_exceptions() > 0) session_.deliver_before_teardown(writer_);
     session_.remove(this);
     delete_data_writer(session_, writer_);
   }
@@ -77,10 +79,6 @@ class Writer : public Endpoint {
   std::string unmatched() const override { return writer_unmatched(writer_, Traits::name, expected_readers_); }
   void wait_acknowledged() override {
     session_.wait_acknowledged(writer_, std::string("topic '") + Traits::name + "'");
-  }
-  bool acknowledged_within(double seconds) noexcept override {
-    return writer_->wait_for_acknowledgments(eprosima::fastrtps::Duration_t(static_cast<long double>(seconds))) ==
-           ReturnCode::RETCODE_OK;
   }
 
  private:

@@ -22,7 +22,8 @@
 //           waits, takes and writes; lease cosim.liveliness_timeout) or leaves before FINISHED
 //           is lost. Either stops every other service (PeerError), which announces
 //           STOPPED passing the first failure on unchanged. A service that fails
-//           first gives what it wrote up to 1 s to be acknowledged (so the logger gets it).
+//           itself gives what it wrote up to 1 s to be acknowledged (so the logger
+//           records it: deliver_before_teardown).
 // intruders a second instance of a role refuses to join a run that has one, or a run
 //           under way (the logger has recorded a step: impossible before a member's
 //           step 0); the run ignores it and goes on. Should one
@@ -83,8 +84,6 @@ class Endpoint {
   virtual std::string unmatched() const = 0;
   // Writers: block until every matched reader acknowledged every sample.
   virtual void wait_acknowledged() {}
-  // Writers: the same, but at most `seconds` and never throwing; false if not all were.
-  virtual bool acknowledged_within(double /*seconds*/) noexcept { return true; }
 };
 
 // The signal (SIGINT/SIGTERM) received, 0 if none; set by the handler of install_signal_handlers().
@@ -145,9 +144,15 @@ class Session {
   std::int64_t last_done() const { return last_done_; }
 
   void announce(msg::State state, std::int64_t step, const std::string& message = {});
-  // Best effort, before announcing an own failure: gives the data already written at
-  // most `seconds` to be acknowledged, so that the logger records it before it stops.
-  void deliver_written(double seconds) noexcept;
+  // A data writer deleted while an exception unwinds (this service stops): what it wrote
+  // is valid and gets up to 1 s in all to be acknowledged, so that the logger records it
+  // (a deleted writer drops what was not acknowledged; a lost reader never acknowledges).
+  void deliver_before_teardown(eprosima::fastdds::dds::DataWriter* writer) noexcept;
+  // After a failure (the logger, to record what is still coming): reads the status topic
+  // for at most `wait` without throwing, and whether every other service is gone or
+  // has announced why it stopped (so it has delivered what it wrote).
+  void settle(std::chrono::milliseconds wait) noexcept;
+  bool others_settled() const;
   // Best effort (never throws): FAILED (or, when `because_of_peer`, STOPPED) with the
   // reason and last_done(), given a moment to be delivered.
   void announce_failure(const std::string& message, bool because_of_peer) noexcept;
@@ -167,10 +172,13 @@ class Session {
     msg::State state = msg::STATE_STARTING;
     std::int64_t step = -1;
     eprosima::fastrtps::rtps::InstanceHandle_t handle;
+    bool lost = false;  // its status writer lost liveliness or left
   };
   class StatusListener;
 
   void keep_alive_now(std::chrono::steady_clock::time_point now);
+  // Prints why this service stops (at once: detection times are read from it), throws PeerError.
+  [[noreturn]] void stop_because(const std::string& reason);
   void take_status();
   void check_lost();
   bool all_ready() const;
@@ -194,6 +202,7 @@ class Session {
   std::int64_t last_step_from_[4] = {-1, -1, -1, -1};
   bool started_ = false;   // start() succeeded
   bool finished_ = false;  // the logger announced FINISHED: losing peers is normal now
+  std::chrono::steady_clock::time_point delivery_deadline_{};
   std::chrono::steady_clock::time_point started_at_;
   std::chrono::steady_clock::duration assert_period_;
   std::chrono::steady_clock::time_point next_assert_{};
