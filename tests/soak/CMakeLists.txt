@@ -7,6 +7,4 @@ add_test(NAME soak.one_hour
 add_test(NAME soak.churn
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/churn.sh --runs 10 --domain 138 --bin ${CMAKE_BINARY_DIR}/bin
                  --work ${CMAKE_CURRENT_BINARY_DIR}/churn)
-# Known failing (issue 5 is open): both failed in one fresh-clone run on a busy machine (run 2 of
-# the soak; run 5 of the churn: a logger that did not stop by itself). Out of deploy/test.sh until fixed.
-set_tests_properties(soak.one_hour soak.churn PROPERTIES LABELS "soak;known_failing" TIMEOUT 900)
+set_tests_properties(soak.one_hour soak.churn PROPERTIES LABELS soak TIMEOUT 900)
