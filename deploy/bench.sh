@@ -12,10 +12,15 @@
 #     GYROCOSIM_STEP_TIMES file if it writes one, else a perf uprobe on the CVode call it
 #     makes once per step (a second run; needs root and perf), else only wall / steps;
 #  4. gyro-sim on the same scenario and on deploy/scenarios/default.yaml (median of
-#     several runs), and on 10^4, 10^5, 10^6 steps (time and peak RSS: linear, flat).
+#     several runs), and on 10^4, 10^5, 10^6 steps (time and peak RSS: linear, flat);
+#  5. the distributed co-simulation on 10^4, 10^5, 10^6 steps (wall time and each
+#     service's peak RSS: linear, flat), and on 20,000 steps with the `local` profile and
+#     with the `secure` one (deploy/security/make-certs.sh material): what security costs.
+#     Every run's files are compared with gyro-sim's.
 # Prints a table and writes FILE (default build/bench/bench.json; the work files go
 # beside it, in bench-work/). --quick: 10,000 steps, 2,000 round trips, short kernel
-# runs and 10^3..10^5 steps scaling, for CI (well under a minute).
+# runs, 10^3..10^5 steps scaling (10^3, 10^4 distributed), 2,000 secure steps, for CI
+# (about a minute).
 # GYROCOSIM_BIN_DIR=dir uses the programs there and skips the build (else: build/, Release).
 # GYROCOSIM_BENCH_NO_PROBE=1 skips the uprobe run (then only wall / steps per step).
 # Leaves no process, no perf probe and no Fast DDS shared-memory file behind.
@@ -48,11 +53,11 @@ done
 if [ "$quick" = 1 ]; then
   steps="${steps:-10000}" rtt_samples="${rtt_samples:-2000}" rtt_warmup=500
   kernel_args=(--benchmark_min_time=0.02 --benchmark_repetitions=1)
-  local_repeats=1 scaling=(1000 10000 100000)
+  local_repeats=1 scaling=(1000 10000 100000) cosim_scaling=(1000 10000) secure_steps=2000
 else
   steps="${steps:-108000}" rtt_samples="${rtt_samples:-20000}" rtt_warmup=2000
   kernel_args=(--benchmark_min_time=0.3 --benchmark_repetitions=5 --benchmark_report_aggregates_only=true)
-  local_repeats=5 scaling=(10000 100000 1000000)
+  local_repeats=5 scaling=(10000 100000 1000000) cosim_scaling=(10000 100000 1000000) secure_steps=20000
 fi
 [[ "$steps" =~ ^[0-9]+$ ]] && [ "$steps" -ge 100 ] || die "--steps $steps: expected an integer >= 100"
 [[ "$rtt_samples" =~ ^[0-9]+$ ]] && [ "$rtt_samples" -ge 10 ] || die "--rtt-samples $rtt_samples: expected an integer >= 10"
@@ -218,14 +223,14 @@ pingpong() {
   pids=()
   sed "s/^/  ($wait) /" "$work/$tag.ping.log"
 }
-echo "bench.sh: [1/4] Fast DDS ping-pong, $rtt_samples round trips (domain $ping_domain)"
+echo "bench.sh: [1/5] Fast DDS ping-pong, $rtt_samples round trips (domain $ping_domain)"
 # The limit, with the services' waiting scheme; then answering inside the middleware's
 # callback, to show what the waiting scheme costs.
 pingpong pingpong slice
 pingpong pingpong-inline inline
 
 # --- 2. the kernels --------------------------------------------------------------------
-echo "bench.sh: [2/4] in-process kernels (Google Benchmark)"
+echo "bench.sh: [2/5] in-process kernels (Google Benchmark)"
 "$bin/gyro-bench-kernels" "${kernel_args[@]}" --benchmark_out="$work/kernels.json" \
   --benchmark_out_format=json > "$work/kernels.log" 2>&1 || { cat "$work/kernels.log" >&2; die "gyro-bench-kernels failed"; }
 grep -E '^BM_' "$work/kernels.log" | sed 's/^/  /'
@@ -239,11 +244,11 @@ cosim_run() {
   local dir="$work/$tag" run_id s entries=() plant_pid="" i
   mkdir -p "$dir/logs"
   run_id="$(od -An -N8 -tu8 /dev/urandom | tr -d ' ')"
-  local common=("$scenario" --domain "$cosim_domain" --run-id "$run_id")
+  local common=("${cosim_scenario:-$scenario}" --domain "$cosim_domain" --run-id "$run_id")
   for s in plant logger correction trajectory; do
     local extra=()
     [ "$s" = logger ] && extra=(--out "$dir/run")
-    run_bg "$dir/logs/$s.log" env GYROCOSIM_STEP_TIMES="$step_file" \
+    run_bg "$dir/logs/$s.log" env GYROCOSIM_STEP_TIMES="$step_file" "${cosim_env[@]}" \
       "$bin/gyro-bench-rusage" --out "$dir/$s.rusage.json" -- "$here/launch/$s.sh" "${common[@]}" "${extra[@]}"
     entries+=("$s=$last_pid")
     if [ "$s" = plant ] && [ -n "$event" ]; then
@@ -259,7 +264,7 @@ cosim_run() {
     fi
   done
   # Generous: start-up plus 5 ms per step (this machine does about 0.3 ms).
-  if ! wait_all $((120 + steps / 200)) "${entries[@]}"; then
+  if ! wait_all $((120 + ${cosim_steps:-$steps} / 200)) "${entries[@]}"; then
     stop_pids
     for s in logger plant correction trajectory; do
       echo "--- $s:" >&2
@@ -270,7 +275,8 @@ cosim_run() {
   pids=()
 }
 
-echo "bench.sh: [3/4] distributed co-simulation, $steps steps (domain $cosim_domain)"
+cosim_env=()
+echo "bench.sh: [3/5] distributed co-simulation, $steps steps (domain $cosim_domain)"
 cosim_run cosim "$work/cosim/step-times.txt"
 cp "$work/cosim/run/summary.json" "$work/cosim.summary.json"
 for s in trajectory plant correction logger; do cp "$work/cosim/$s.rusage.json" "$work/cosim.$s.rusage.json"; done
@@ -314,7 +320,7 @@ else
 fi
 
 # --- 4. gyro-sim ---------------------------------------------------------------------------
-echo "bench.sh: [4/4] gyro-sim: same scenario, default.yaml, scaling ${scaling[*]} steps"
+echo "bench.sh: [4/5] gyro-sim: same scenario, default.yaml, scaling ${scaling[*]} steps"
 # local_run TAG SCENARIO: one gyro-sim run into $work/TAG (summary and rusage kept).
 local_run() {
   local tag="$1" scen="$2"
@@ -341,6 +347,33 @@ for n in "${scaling[@]}"; do
   local_run "scaling.$n" "$work/scaling-$n.yaml"
   rm -rf "$work/scaling.$n.run"
 done
+
+# --- 5. the distributed run's scaling, and what security costs --------------------------
+# other_cosim TAG STEPS [ENV...]: a distributed run of STEPS steps of the bench scenario
+# (environment ENV for the launch scripts); summary and the services' rusage kept as
+# $work/TAG.*; its tables must equal gyro-sim's on the same scenario.
+other_cosim() {
+  local tag="$1" n="$2" s f
+  shift 2
+  cosim_scenario="$work/$tag.yaml" cosim_steps="$n" cosim_env=("$@")
+  python3 "$report" scenario "$base_scenario" "$n" "$cosim_scenario"
+  cosim_run "$tag" ""
+  "$bin/gyro-sim" "$cosim_scenario" --out "$work/$tag.local" > "$work/$tag.local.log" 2>&1 ||
+    die "gyro-sim failed on $cosim_scenario"
+  for f in truth measurements torques vehicle; do
+    cmp -s "$work/$tag.local/$f.csv" "$work/$tag/run/$f.csv" || die "$tag: $f.csv differs from gyro-sim's"
+  done
+  cp "$work/$tag/run/summary.json" "$work/$tag.summary.json"
+  for s in trajectory plant correction logger; do cp "$work/$tag/$s.rusage.json" "$work/$tag.$s.rusage.json"; done
+  rm -rf "$work/$tag/run"/*.csv "$work/$tag.local"
+  cosim_scenario="" cosim_steps="" cosim_env=()
+}
+echo "bench.sh: [5/5] distributed scaling ${cosim_scaling[*]} steps; $secure_steps steps plain and secure"
+for n in "${cosim_scaling[@]}"; do other_cosim "cosim-scaling.$n" "$n"; done
+"$here/security/make-certs.sh" "$work/certs" > "$work/certs.log" 2>&1 || { cat "$work/certs.log" >&2; die "make-certs.sh failed"; }
+other_cosim cosim-plain "$secure_steps"
+other_cosim cosim-secure "$secure_steps" GYROCOSIM_PROFILE=secure GYROCOSIM_SECURITY_DIR="$work/certs"
+rm -rf "$work/certs"
 
 cut -d' ' -f1-3 /proc/loadavg > "$work/loadavg-end.txt"
 python3 "$report" assemble "$work" "$out"

@@ -13,7 +13,7 @@ begin=$(date +%s)
 cmake -S "$repo" -B "$repo/build" -DCMAKE_BUILD_TYPE=Release > "$repo/build.configure.log" 2>&1 ||
   { cat "$repo/build.configure.log"; exit 1; }
 cmake --build "$repo/build" -j"$jobs"
-# Tests labelled known_failing are listed in tests/integration/CMakeLists.txt (open work).
+# Tests labelled known_failing (none today) would be listed with their reasons in their CMakeLists.txt.
 (cd "$repo/build" && ctest --output-on-failure -j"$jobs" --timeout 900 -LE known_failing "$@")
 echo "test.sh: Release suite passed in $(($(date +%s) - begin)) s"
 [ "${GYROCOSIM_SANITIZE_STAGE:-1}" = 1 ] || exit 0

@@ -252,6 +252,28 @@ def assemble(work, out):
     def mb(kb):
         return kb / 1024.0
 
+    def service_rss(prefix):
+        def one(r):
+            return mb(r["self_hwm_kb"] if r.get("self_hwm_kb", 0) > 0 else r["maxrss_kb"])
+        return {f"gyro-{s}": one(load(f"{prefix}.{s}.rusage.json")) for s in services}
+
+    # The distributed run's scaling, and plain against secure (deploy/bench.sh, part 5).
+    cosim_scaling = []
+    for p in glob.glob(os.path.join(work, "cosim-scaling.*.summary.json")):
+        s = load(p)
+        cosim_scaling.append({"steps": s["steps"], "wall_s": s["wall_s"], "us_per_step": 1e6 * s["wall_s"] / s["steps"],
+                              "peak_rss_mb": service_rss(p[:-len(".summary.json")])})
+    cosim_scaling.sort(key=lambda x: x["steps"])
+    plain = load(os.path.join(work, "cosim-plain.summary.json"), required=False)
+    secure = load(os.path.join(work, "cosim-secure.summary.json"), required=False)
+    security = None
+    if plain and secure:
+        plain_us = 1e6 * plain["wall_s"] / plain["steps"]
+        secure_us = 1e6 * secure["wall_s"] / secure["steps"]
+        security = {"steps": plain["steps"], "plain_step_us": plain_us, "secure_step_us": secure_us,
+                    "secure_over_plain": secure_us / plain_us,
+                    "peak_rss_mb_secure": service_rss(os.path.join(work, "cosim-secure"))}
+
     peak = {f"gyro-{s}": mb(rusage[s]["self_hwm_kb"] if rusage[s]["self_hwm_kb"] > 0 else rusage[s]["maxrss_kb"])
             for s in services}
     peak["gyro-sim"] = mb(local_rusage["maxrss_kb"])
@@ -308,6 +330,8 @@ def assemble(work, out):
                                       for s in services},
         "process_wall_s": {f"gyro-{s}": rusage[s]["wall_s"] for s in services},
         "scaling": scaling,
+        "cosim_scaling": cosim_scaling,
+        "security": security,
         "scenario": meta["scenario"],
         "quick": meta["quick"],
         "commit": meta.get("commit"),
@@ -360,6 +384,14 @@ def print_table(r):
     print(f"  {'gyro-sim scaling':<16}{'steps':>10}{'wall s':>9}{'us/step':>9}{'peak RSS MB':>13}")
     for s in r["scaling"]:
         print(f"  {'':<16}{s['steps']:>10}{s['wall_s']:>9.3f}{s['us_per_step']:>9.2f}{s['peak_rss_mb']:>13.1f}")
+    print(f"  {'distributed':<16}{'steps':>10}{'wall s':>9}{'us/step':>9}  peak RSS MB trajectory/plant/correction/logger")
+    for s in r["cosim_scaling"]:
+        rss = "/".join(f"{s['peak_rss_mb'][f'gyro-{x}']:.1f}" for x in ("trajectory", "plant", "correction", "logger"))
+        print(f"  {'':<16}{s['steps']:>10}{s['wall_s']:>9.3f}{s['us_per_step']:>9.1f}  {rss}")
+    sec = r.get("security")
+    if sec:
+        print(f"  security, {sec['steps']} steps: plain {sec['plain_step_us']:.1f} us/step, secure "
+              f"{sec['secure_step_us']:.1f} us/step (x {sec['secure_over_plain']:.2f})")
 
 
 def main(argv):

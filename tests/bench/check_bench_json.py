@@ -31,6 +31,18 @@ def main(path):
                 errors.append(f"{key} is null but cosim_step_timing does not say why")
         elif not finite_positive(data[key]):
             errors.append(f"{key} = {data[key]!r}: expected a finite number > 0 or null")
+    scaling = data.get("cosim_scaling")
+    if not isinstance(scaling, list) or len(scaling) < 2:
+        errors.append("cosim_scaling: expected the distributed runs of two or more lengths")
+    else:
+        for run in scaling:
+            if not (finite_positive(run.get("us_per_step")) and isinstance(run.get("peak_rss_mb"), dict) and
+                    all(finite_positive(run["peak_rss_mb"].get(p)) for p in PROCESSES[:4])):
+                errors.append(f"cosim_scaling: incomplete run {run!r}")
+    security = data.get("security")
+    if not isinstance(security, dict) or not all(
+            finite_positive(security.get(k)) for k in ["plain_step_us", "secure_step_us", "secure_over_plain"]):
+        errors.append(f"security = {security!r}: expected plain_step_us, secure_step_us, secure_over_plain")
     for key in ["peak_rss_mb", "cpu_s"]:
         table = data.get(key)
         if not isinstance(table, dict):

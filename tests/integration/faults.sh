@@ -11,7 +11,9 @@ source "$(dirname "${BASH_SOURCE[0]}")/lib.sh"
 [ $# -eq 2 ] || fail "usage: faults.sh BIN DOMAIN WORK SERVICE KILL|STOP"
 victim="$1"
 signal="$2"
-lease_s=2
+# GYROCOSIM_FAULT_LEASE_S=5 measures with the default lease (the run lasts 9 s: at most 6).
+lease_s="${GYROCOSIM_FAULT_LEASE_S:-2}"
+[[ "$lease_s" =~ ^[1-6]$ ]] || fail "GYROCOSIM_FAULT_LEASE_S=$lease_s: expected a whole number of seconds in [1, 6]"
 # The lease runs from the last assertion (every lease / 4) to its expiry; allow 1.5 s on
 # top for a loaded machine. A detection through the participant lease (10 s) or a
 # blocked write (5 s) would fail this bound.
