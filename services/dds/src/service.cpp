@@ -178,12 +178,17 @@ int service_main(int argc, char** argv, msg::Role role, const char* program, con
   }
 }
 
-void Pacer::wait_for_step(std::int64_t step) {
-  if (pace_.kind == config::PaceKind::fast) return;
+std::chrono::steady_clock::time_point Pacer::due(std::int64_t step) const {
+  if (pace_.kind == config::PaceKind::fast) return std::chrono::steady_clock::time_point::min();
   const double factor = pace_.kind == config::PaceKind::realtime ? 1.0 : pace_.factor;
   const double t = model::step_time_s(step, session_.config().dt_ns);
-  const auto target = session_.started_at() + std::chrono::duration_cast<std::chrono::steady_clock::duration>(
-                                                  std::chrono::duration<double>(t / factor));
+  return session_.started_at() + std::chrono::duration_cast<std::chrono::steady_clock::duration>(
+                                     std::chrono::duration<double>(t / factor));
+}
+
+void Pacer::wait_for_step(std::int64_t step) {
+  if (pace_.kind == config::PaceKind::fast) return;
+  const auto target = due(step);
   while (std::chrono::steady_clock::now() < target) {
     std::this_thread::sleep_until(std::min(target, std::chrono::steady_clock::now() + kWaitSlice));
     session_.poll();

@@ -12,6 +12,7 @@
 
 #include <fastdds/dds/publisher/DataWriter.hpp>
 #include <fastdds/dds/subscriber/DataReader.hpp>
+#include <fastdds/dds/subscriber/DataReaderListener.hpp>
 #include <fastdds/dds/subscriber/SampleInfo.hpp>
 
 #include "gyrocosim/dds/error.hpp"
@@ -161,6 +162,11 @@ class Reader : public Endpoint {
     }
   }
 
+  // Calls listener->on_data_available() on each arrival (StepLoop::watch).
+  void set_arrival_listener(eprosima::fastdds::dds::DataReaderListener* listener) {
+    check(reader_->set_listener(listener, eprosima::fastdds::dds::StatusMask::data_available()),
+          std::string("setting the listener of topic '") + Traits::name + "'");
+  }
   std::int64_t received() const { return received_; }
   // Samples that arrived and were not taken yet.
   std::uint64_t unread() const { return reader_->get_unread_count(); }

@@ -4,6 +4,7 @@
 //   0 the run finished; 1 this service failed (usage, configuration, start-up, DDS,
 //   physics, bad sample); 2 it stopped because another service failed or was lost;
 //   128 + signal when interrupted by SIGINT/SIGTERM.
+#include <chrono>
 #include <cstdint>
 #include <functional>
 #include <optional>
@@ -53,6 +54,8 @@ class Pacer {
  public:
   Pacer(const config::Pace& pace, Session& session) : pace_(pace), session_(session) {}
   void wait_for_step(std::int64_t step);
+  // When step `step` may start (the distant past when the pace is fast).
+  std::chrono::steady_clock::time_point due(std::int64_t step) const;
 
  private:
   config::Pace pace_;
