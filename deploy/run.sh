@@ -51,6 +51,12 @@ if ! check="$("$here/launch/trajectory.sh" "$scenario" --check 2>&1)"; then
   echo "$check" | sed 's/^gyro-trajectory: //' >&2
   die "the scenario file is not valid: nothing was started"
 fi
+# After a failure the others stop by themselves once they see it: at once when the failed
+# service said so, within cosim.liveliness_timeout when it was killed or hung. run.sh
+# waits that long (plus a margin) before it stops them itself.
+lease="$(sed -n 's/.*liveliness timeout \([0-9.e+-]*\) s).*/\1/p' <<< "$check")"
+[ -n "$lease" ] || die "could not read cosim.liveliness_timeout from: $check"
+grace_ticks="$(python3 -c "import math,sys; print(math.ceil((float(sys.argv[1]) + 3.0) * 10))" "$lease")"
 
 if [ -z "$out" ]; then
   name="$(sed -n 's/^name:[[:space:]]*\([^[:space:]#]*\).*/\1/p' "$scenario" | head -n 1)"
@@ -164,8 +170,8 @@ while [ -n "$(alive)" ]; do
     fi
   done
   if [ -n "$failed" ]; then
-    # The others stop by themselves when they see the failure; give them a moment.
-    for t in $(seq 30); do [ -z "$(alive)" ] && break; sleep 0.1; done
+    # The others stop by themselves when they see the failure (see grace_ticks).
+    for t in $(seq "$grace_ticks"); do [ -z "$(alive)" ] && break; sleep 0.1; done
     stop_all
     break
   fi

@@ -127,7 +127,7 @@ int service_main(int argc, char** argv, msg::Role role, const char* program, con
   }
   if (options.check) {
     std::cout << program << ": " << options.scenario_path << ": scenario '" << scenario.name << "' is valid ("
-              << scenario.cosim.steps << " steps)\n";
+              << scenario.cosim.steps << " steps, liveliness timeout " << scenario.cosim.liveliness_timeout << " s)\n";
     return 0;
   }
   install_signal_handlers();
