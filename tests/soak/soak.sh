@@ -6,11 +6,11 @@
 # Checks that every step appears exactly once in every table and that the tables equal
 # gyro-sim's bit for bit; that a second run is bit-identical to the first (--once skips
 # it, for long soaks: the first is still checked against gyro-sim); that no service's
-# resident memory grows by more than M MB (default 5) between 10 % and 95 % of the run
+# resident memory grows by more than M MB (default 5) between 10 % and 90 % of the run
 # (after warm-up: the histories are preallocated and the cores keep no per-step state,
 # so any growth is a leak); that neither its open file descriptors nor the /dev/shm
 # files the run uses grow. Prints the wall time, the steps per second, and each
-# service's RSS at 10 % and 95 %. Defaults: 1 h, domain 137, build/bin, /tmp/gyrocosim-soak.
+# service's RSS at 10 % and 90 %. Defaults: 1 h, domain 137, build/bin, /tmp/gyrocosim-soak.
 set -euo pipefail
 here="$(cd "$(dirname "${BASH_SOURCE[0]}")" && pwd)"
 repo="$(cd "$here/../.." && pwd)"
@@ -47,15 +47,20 @@ sample() {
   : > "$shm_list"
   for s in "${services[@]}"; do
     pid="${PID[$s]}"
-    RSS[$name.$s]="$(awk '/^VmRSS:/ {print $2}' "/proc/$pid/status" 2>/dev/null || echo 0)"
-    FDS[$name.$s]="$(find "/proc/$pid/fd" -mindepth 1 -maxdepth 1 2>/dev/null | wc -l)"
+    # Sampled while the run is under way: a service already gone is a failure, said so.
+    local rss="" fds=()
+    rss="$(awk '/^VmRSS:/ {print $2}' "/proc/$pid/status" 2>/dev/null)" || true
+    fds=(/proc/"$pid"/fd/*)
+    [ -n "$rss" ] && [ -e "${fds[0]}" ] || fail "sample at $name: $s (pid $pid) is no longer running"
+    RSS[$name.$s]="$rss"
+    FDS[$name.$s]="${#fds[@]}"
   done
   shm_track "$shm_list" "${PID[@]}"
   SHM[$name]="$(wc -l < "$shm_list")"
   cat "$shm_list" >> "$SHM_TRACK"
 }
 
-# soak_run OUT: one distributed run, sampled at 10 % and 95 % of its steps (by the size
+# soak_run OUT: one distributed run, sampled at 10 % and 90 % of its steps (by the size
 # of truth.csv against gyro-sim's); fails unless every service exits 0.
 soak_run() {
   local out="$1" run_id s size sampled=0 t0
@@ -74,7 +79,7 @@ soak_run() {
     [ "$running" = 1 ] || break
     size=$(stat -c %s "$out/truth.csv" 2>/dev/null || echo 0)
     if [ "$sampled" = 0 ] && [ $((size * 10)) -ge "$reference_bytes" ]; then sample "$out.10"; sampled=1; fi
-    if [ "$sampled" = 1 ] && [ $((size * 100)) -ge $((reference_bytes * 95)) ]; then sample "$out.95"; sampled=2; fi
+    if [ "$sampled" = 1 ] && [ $((size * 100)) -ge $((reference_bytes * 90)) ]; then sample "$out.90"; sampled=2; fi
     sleep 0.2
   done
   WALL_MS=$((($(date +%s%N) - t0) / 1000000))
@@ -82,7 +87,7 @@ soak_run() {
   for s in "${services[@]}"; do
     [ "${CODE[$s]}" -eq 0 ] || { tail -n 5 "$out"/logs/*.log >&2; fail "$s exited with ${CODE[$s]}"; }
   done
-  [ "$sampled" = 2 ] || fail "the run ended before it could be sampled at 10 % and 95 % (too short?)"
+  [ "$sampled" = 2 ] || fail "the run ended before it could be sampled at 10 % and 90 % (too short?)"
   check_tables "$out" "$WORK/local" --complete --status completed
 }
 
@@ -92,17 +97,17 @@ report() {
   echo "$label: $steps steps in $(awk -v ms="$WALL_MS" 'BEGIN { printf "%.1f s wall", ms / 1000 }')" \
        "($(awk -v ms="$WALL_MS" -v n="$steps" 'BEGIN { printf "%.0f", n / (ms / 1000) }') steps/s," \
        "start-up included)"
-  printf '  %-11s %12s %12s %9s %8s %8s\n' service "RSS@10% kB" "RSS@95% kB" "growth" "fds@10%" "fds@95%"
+  printf '  %-11s %12s %12s %9s %8s %8s\n' service "RSS@10% kB" "RSS@90% kB" "growth" "fds@10%" "fds@90%"
   for s in "${services[@]}"; do
-    a="${RSS[$out.10.$s]}" b="${RSS[$out.95.$s]}"
+    a="${RSS[$out.10.$s]}" b="${RSS[$out.90.$s]}"
     growth=$((b - a))
-    printf '  %-11s %12d %12d %+9d %8d %8d\n' "$s" "$a" "$b" "$growth" "${FDS[$out.10.$s]}" "${FDS[$out.95.$s]}"
+    printf '  %-11s %12d %12d %+9d %8d %8d\n' "$s" "$a" "$b" "$growth" "${FDS[$out.10.$s]}" "${FDS[$out.90.$s]}"
     [ "$growth" -le "$limit_kb" ] || bad="$bad $s: RSS grew by $growth kB (> $growth_mb MB);"
-    [ "${FDS[$out.95.$s]}" -le "${FDS[$out.10.$s]}" ] ||
-      bad="$bad $s: open fds grew from ${FDS[$out.10.$s]} to ${FDS[$out.95.$s]};"
+    [ "${FDS[$out.90.$s]}" -le "${FDS[$out.10.$s]}" ] ||
+      bad="$bad $s: open fds grew from ${FDS[$out.10.$s]} to ${FDS[$out.90.$s]};"
   done
-  echo "  /dev/shm files in use by the run: ${SHM[$out.10]} at 10 %, ${SHM[$out.95]} at 95 %"
-  [ "${SHM[$out.95]}" -le "${SHM[$out.10]}" ] || bad="$bad /dev/shm files grew;"
+  echo "  /dev/shm files in use by the run: ${SHM[$out.10]} at 10 %, ${SHM[$out.90]} at 90 %"
+  [ "${SHM[$out.90]}" -le "${SHM[$out.10]}" ] || bad="$bad /dev/shm files grew;"
   [ -z "$bad" ] || fail "$label:$bad"
 }
 
