@@ -11,7 +11,7 @@
 #                       the identity GYROCOSIM_SECURITY_DIR/<service> (--security-dir DIR,
 #                       made by deploy/security/make-certs.sh DIR)
 #     lan+secure        the same between hosts (local+secure = secure). Not with the
-#                       discovery server: Fast DDS 2.9 cannot secure it (deploy/README-hosts.md)
+#                       discovery server: Fast DDS 2.9 cannot secure it (README.md, "Security")
 #     FILE              the path of an XML file (with a "/" or ending in .xml), as it is.
 #   If GYROCOSIM_PROFILE is not set and FASTRTPS_DEFAULT_PROFILES_FILE is, that file is used
 #   as it is.

@@ -1,6 +1,7 @@
 #!/usr/bin/env bash
 # Starts one service of the co-simulation, the correction computer:
-#   deploy/launch/correction.sh SCENARIO.yaml [--domain N] [--run-id ID] [--peer-timeout S]
+#   deploy/launch/correction.sh SCENARIO.yaml [--domain N] [--run-id ID] [--peer-timeout S] [--dds-profile NAME|FILE]
+#       [--discovery-server IP:PORT] [--security-dir DIR]   (deploy/launch/common.sh)
 #   deploy/launch/correction.sh SCENARIO.yaml --check   (validate the scenario file, start nothing)
 # Start the four (trajectory, plant, correction, logger) in any order, on this host or
 # others (GYROCOSIM_PROFILE=lan), with the same scenario file, domain and run id.

@@ -7,7 +7,7 @@
     server host:  GYROCOSIM_DISCOVERY_SERVER=10.0.0.5:11811 deploy/launch/discovery-server.sh
     each service: GYROCOSIM_PROFILE=discovery-server GYROCOSIM_DISCOVERY_SERVER=10.0.0.5:11811 \
                   deploy/launch/<service>.sh SCENARIO.yaml ...
-  (the launch scripts also take both as options, see deploy/README-hosts.md).
+  (the launch scripts also take both as options, see README.md, "Running on several hosts").
 
   How the server address gets in: deploy/launch/common.sh exports it as ROS_DISCOVERY_SERVER,
   the Fast DDS 2.9 variable that turns every participant whose discovery protocol is SIMPLE

@@ -6,7 +6,7 @@
   lan+secure (several hosts), and GYROCOSIM_SECURITY_DIR=DIR, the directory made by
   deploy/security/make-certs.sh DIR; each service then proves that it is DIR/<service>/cert.pem.
   (Not with the discovery server: Fast DDS 2.9 cannot secure one.) What this protects
-  against and what it costs: deploy/README-hosts.md.
+  against and what it costs: README.md, "Security".
 
   The endpoint QoS (from "Data topics" on) is the same as in local.xml (keep them in step
   when you edit; tests/multihost checks it): the services refuse settings that break the
