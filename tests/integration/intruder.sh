@@ -13,14 +13,8 @@ scenario="$WORK/paced.yaml"
 edit_scenario "$SCENARIOS/flight_short.yaml" "$scenario" "pace: fast=>pace: 20"
 "$BIN/gyro-sim" "$scenario" --out "$WORK/local" > "$WORK/local.log" 2>&1 || fail "gyro-sim: $(cat "$WORK/local.log")"
 out="$WORK/run"
-mkdir -p "$out/logs"
 run_id="$(new_run_id)"
-PID=()
-for s in logger plant correction trajectory; do
-  extra=()
-  [ "$s" = logger ] && extra=(--out "$out")
-  start "$s" "$out/logs/$s.log" "$scenario" --domain "$DOMAIN" --run-id "$run_id" "${extra[@]}"
-done
+start_run "$out" "$scenario" "$run_id"
 wait_rows "$out/truth.csv" 300 60
 # One after the other (each would also see the other as a second instance).
 declare -A intruder_code

@@ -193,6 +193,19 @@ open(dst, "w").write(text)
 PY
 }
 
+# start_run OUT SCENARIO RUN_ID: the four services of one run on this domain (logs in
+# OUT/logs, the logger's tables in OUT), in the order logger, plant, correction, trajectory.
+start_run() {
+  local out="$1" scenario="$2" run_id="$3" s extra
+  mkdir -p "$out/logs"
+  PID=()
+  for s in logger plant correction trajectory; do
+    extra=()
+    [ "$s" = logger ] && extra=(--out "$out")
+    start "$s" "$out/logs/$s.log" "$scenario" --domain "$DOMAIN" --run-id "$run_id" "${extra[@]}"
+  done
+}
+
 # clean_run_shm: after a run whose services were killed or stopped on a failure, removes
 # the /dev/shm files of this test that nobody uses any more, as deploy/run.sh does after
 # every run (fastdds shm clean, then the run's own files); fails if any stays. Fast DDS

@@ -10,14 +10,8 @@ source "$(dirname "${BASH_SOURCE[0]}")/lib.sh"
 scenario="$SCENARIOS/flight_long.yaml"   # fast pace, cosim.liveliness_timeout 2 s
 "$BIN/gyro-sim" "$scenario" --out "$WORK/local" > "$WORK/local.log" 2>&1 || fail "gyro-sim: $(cat "$WORK/local.log")"
 out="$WORK/run"
-mkdir -p "$out/logs"
 run_id="$(new_run_id)"
-PID=()
-for s in logger plant correction trajectory; do
-  extra=()
-  [ "$s" = logger ] && extra=(--out "$out")
-  start "$s" "$out/logs/$s.log" "$scenario" --domain "$DOMAIN" --run-id "$run_id" "${extra[@]}"
-done
+start_run "$out" "$scenario" "$run_id"
 wait_rows "$out/truth.csv" 1000 60
 kill -STOP "${PID[correction]}"
 sleep 0.8   # the loop stops; the lease (2 s) has not run out yet

@@ -16,12 +16,7 @@ out="$WORK/run"
 mkdir -p "$out/logs"
 run_id=$((RANDOM * 32768 + RANDOM + 1))   # small enough for the shell's printf
 other_id=$((run_id + 1))
-PID=()
-for s in logger plant correction trajectory; do
-  extra=()
-  [ "$s" = logger ] && extra=(--out "$out")
-  start "$s" "$out/logs/$s.log" "$scenario" --domain "$DOMAIN" --run-id "$run_id" "${extra[@]}"
-done
+start_run "$out" "$scenario" "$run_id"
 wait_rows "$out/truth.csv" 300 60
 PID[intruder]=""
 "$LAUNCH/correction.sh" "$scenario" --domain "$DOMAIN" --run-id "$other_id" > "$WORK/intruder.log" 2>&1 &

@@ -22,14 +22,7 @@ for c in "${cases[@]}"; do
   check_tables "$local_dir" "$local_dir" --status failed
 
   out="$WORK/$name-dds"
-  mkdir -p "$out/logs"
-  run_id="$(new_run_id)"
-  PID=()
-  for s in logger plant correction trajectory; do
-    extra=()
-    [ "$s" = logger ] && extra=(--out "$out")
-    start "$s" "$out/logs/$s.log" "$scenario" --domain "$DOMAIN" --run-id "$run_id" "${extra[@]}"
-  done
+  start_run "$out" "$scenario" "$(new_run_id)"
   wait_all 60
   clean_run_shm
   [ "${CODE[plant]}" -eq 1 ] || fail "$name: the plant exited ${CODE[plant]}, expected 1"
