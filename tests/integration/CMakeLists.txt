@@ -40,7 +40,7 @@ gyrocosim_integration_test(other_run 133 120)
 gyrocosim_integration_test(bad_scenarios 134 300)
 gyrocosim_integration_test(bad_samples 135 300)
 gyrocosim_integration_test(singular 136 120)
-gyrocosim_integration_test(teardown_watchdog 139 120)
+gyrocosim_integration_test(exit_watchdog 139 120)
 # The table checker of the tests above, on damaged tables (no DDS).
 add_test(NAME integration.verify_tables_checker
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/verify_tables_test.sh ${CMAKE_CURRENT_BINARY_DIR}/verify_tables_checker)

@@ -85,6 +85,23 @@ start() {
   shm_track "$SHM_TRACK" "$!"
 }
 
+# report_hung PID...: where each process of a run that does not end is (its threads' stacks
+# where gdb is installed, else their kernel wait channels), so that a hang seen once in CI
+# says where it was.
+report_hung() {
+  local p
+  for p in "$@"; do
+    echo "--- still running: $(tr '\0' ' ' < "/proc/$p/cmdline" 2>/dev/null)" >&2
+    if command -v gdb > /dev/null; then
+      timeout 20 gdb -q -batch -p "$p" -ex "thread apply all bt 12" 2>/dev/null |
+        grep -E '^(Thread|#)' | head -n 150 >&2 || true
+    else
+      local t
+      for t in /proc/"$p"/task/*; do echo "thread $(basename "$t"): $(cat "$t/comm" "$t/wchan" 2>/dev/null | tr '\n' ' ')" >&2; done
+    fi
+  done
+}
+
 # wait_all TIMEOUT_S: waits for every service in PID, recording CODE; fails on timeout.
 wait_all() {
   local timeout="$1" begin s running
@@ -105,7 +122,10 @@ wait_all() {
     done
     [ ${#running[@]} -eq 0 ] && return 0
     shm_track "$SHM_TRACK" "${running[@]}"
-    [ $(($(date +%s) - begin)) -lt "$timeout" ] || fail "services still running after ${timeout} s: ${!PID[*]}"
+    if [ $(($(date +%s) - begin)) -ge "$timeout" ]; then
+      report_hung "${running[@]}"
+      fail "services still running after ${timeout} s: ${!PID[*]}"
+    fi
     sleep 0.1
   done
 }

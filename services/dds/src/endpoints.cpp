@@ -1,7 +1,10 @@
 #include "gyrocosim/dds/endpoints.hpp"
 
+#include <exception>
 #include <iostream>
 #include <sstream>
+
+#include "gyrocosim/dds/exit.hpp"
 
 namespace gyrocosim::dds {
 
@@ -31,6 +34,11 @@ void delete_data_writer(Session& session, fdds::DataWriter* writer) noexcept {
 void delete_data_reader(Session& session, fdds::DataReader* reader) noexcept {
   ReturnCode rc = session.participant().subscriber()->delete_datareader(reader);
   if (rc != ReturnCode::RETCODE_OK) std::cerr << "warning: deleting a data reader: " << return_code_name(rc) << "\n";
+}
+
+void on_endpoint_deleted() noexcept {
+  // Unwinding: this service's own failure, unless a peer's or a signal armed it first.
+  arm_exit_watchdog(std::uncaught_exceptions() > 0 ? kExitFailed : 0);
 }
 
 std::string writer_unmatched(fdds::DataWriter* writer, const char* topic, int expected_readers) {

@@ -1,56 +1,19 @@
 #include "gyrocosim/dds/service.hpp"
 
-#include <signal.h>
-#include <unistd.h>
-
 #include <algorithm>
 #include <chrono>
-#include <csignal>
-#include <cstdio>
 #include <cmath>
 #include <cstdlib>
 #include <iostream>
 #include <stdexcept>
-#include <thread>
 
 #include "gyrocosim/config/error.hpp"
 #include "gyrocosim/dds/error.hpp"
+#include "gyrocosim/dds/exit.hpp"
 #include "gyrocosim/dds/participant.hpp"
 #include "gyrocosim/model/time.hpp"
 
 namespace gyrocosim::dds {
-
-namespace {
-// Fast DDS 2.9.1 has, once in CI, hung in the teardown of every participant of a run after
-// the plant failed (all four services, > 60 s, after each had said why it stopped). The run
-// is over by then and what it recorded is on disk: past kTeardownLimit the process exits
-// with the code it was going to return, saying so (run.sh and the tests then remove the
-// shared-memory files the teardown did not).
-constexpr unsigned kTeardownLimit_s = 10;
-char g_teardown_message[160];
-std::size_t g_teardown_message_size = 0;
-volatile std::sig_atomic_t g_teardown_code = 1;
-
-extern "C" void on_teardown_alarm(int /*signal*/) {
-  // Async-signal-safe only: the message was formatted when the alarm was armed.
-  if (::write(STDERR_FILENO, g_teardown_message, g_teardown_message_size) < 0) {
-    // Nothing more can be done from a signal handler.
-  }
-  std::_Exit(g_teardown_code);
-}
-
-void arm_teardown_watchdog(const char* program, int code) {
-  const int n = std::snprintf(g_teardown_message, sizeof g_teardown_message,
-                              "%s: warning: the Fast DDS teardown did not end within %u s; exiting (%d) without it\n",
-                              program, kTeardownLimit_s, code);
-  g_teardown_message_size = n > 0 ? std::min(static_cast<std::size_t>(n), sizeof g_teardown_message - 1) : 0;
-  g_teardown_code = code;
-  struct sigaction action {};
-  action.sa_handler = on_teardown_alarm;
-  sigemptyset(&action.sa_mask);
-  if (sigaction(SIGALRM, &action, nullptr) == 0) ::alarm(kTeardownLimit_s);
-}
-}  // namespace
 
 namespace {
 
@@ -169,6 +132,7 @@ int service_main(int argc, char** argv, msg::Role role, const char* program, con
     return 0;
   }
   install_signal_handlers();
+  name_exit_watchdog(program);
 
   SessionConfig config;
   config.role = role;
@@ -217,11 +181,8 @@ int service_main(int argc, char** argv, msg::Role role, const char* program, con
     }
   }();
   // The run is over and what it recorded is on disk; the participant's teardown follows.
-  arm_teardown_watchdog(program, code);
-  if (const char* hang = std::getenv("GYROCOSIM_TEST_HANG_TEARDOWN"); hang != nullptr && std::string(hang) == "1") {
-    std::cerr << program << ": TEST ONLY (GYROCOSIM_TEST_HANG_TEARDOWN): hanging before the teardown\n";
-    for (;;) ::pause();  // until the watchdog's alarm
-  }
+  arm_exit_watchdog(code);
+  set_exit_watchdog_code(code);
   session.reset();
   return code;
 }
@@ -232,15 +193,6 @@ std::chrono::steady_clock::time_point Pacer::due(std::int64_t step) const {
   const double t = model::step_time_s(step, session_.config().dt_ns);
   return session_.started_at() + std::chrono::duration_cast<std::chrono::steady_clock::duration>(
                                      std::chrono::duration<double>(t / factor));
-}
-
-void Pacer::wait_for_step(std::int64_t step) {
-  if (pace_.kind == config::PaceKind::fast) return;
-  const auto target = due(step);
-  while (std::chrono::steady_clock::now() < target) {
-    std::this_thread::sleep_until(std::min(target, std::chrono::steady_clock::now() + kWaitSlice));
-    session_.poll();
-  }
 }
 
 }  // namespace gyrocosim::dds

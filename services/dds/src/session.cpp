@@ -11,7 +11,9 @@
 #include <fastdds/dds/subscriber/SampleInfo.hpp>
 
 #include "gyrocosim/dds/error.hpp"
+#include "gyrocosim/dds/exit.hpp"
 #include "gyrocosim/dds/qos.hpp"
+#include "gyrocosim/dds/test_hooks.hpp"
 
 namespace gyrocosim::dds {
 
@@ -159,6 +161,7 @@ void Session::deliver_before_teardown(fdds::DataWriter* writer) noexcept {
 void Session::announce_failure(const std::string& message, bool because_of_peer) noexcept {
   try {
     announce(because_of_peer ? msg::STATE_STOPPED : msg::STATE_FAILED, last_done_, message);
+    hang_if_asked();
     // Give the peers a moment to receive the reason before this participant goes away.
     ReturnCode rc = status_writer_->wait_for_acknowledgments(eprosima::fastrtps::Duration_t(1, 0));
     // A lost peer cannot acknowledge: only an own failure should reach every peer.
@@ -276,6 +279,7 @@ void Session::check_lost() {
 }
 
 void Session::stop_because(const std::string& reason) {
+  arm_exit_watchdog(kExitPeerFailed);
   // Said now, when it is detected: the way out (deliveries, the logger's last samples)
   // may take a moment more.
   std::cerr << config_.program << ": stopped: " << reason
@@ -328,7 +332,10 @@ void Session::keep_alive_now(Clock::time_point now) {
 
 void Session::poll() {
   keep_alive();
-  if (int sig = pending_signal()) throw Interrupted(sig);
+  if (int sig = pending_signal()) {
+    arm_exit_watchdog(128 + sig);
+    throw Interrupted(sig);
+  }
   take_status();
   check_lost();
 }

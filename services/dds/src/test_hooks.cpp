@@ -1,9 +1,12 @@
 #include "gyrocosim/dds/test_hooks.hpp"
 
+#include <unistd.h>
+
 #include <algorithm>
 #include <cerrno>
 #include <cmath>
 #include <cstdlib>
+#include <iostream>
 #include <limits>
 #include <stdexcept>
 
@@ -70,6 +73,13 @@ std::optional<Corruption> corruption_for(const char* label, const std::vector<st
     if (value.empty() || *end != '\0') malformed(text, "VALUE must be nan, inf, -inf or a number");
   }
   return c;
+}
+
+void hang_if_asked() noexcept {
+  const char* env = std::getenv(kHangStopVariable);
+  if (env == nullptr || std::string(env) != "1") return;
+  std::cerr << "TEST ONLY (" << kHangStopVariable << "): hanging on the way out\n";
+  for (;;) ::pause();  // until the exit watchdog's alarm
 }
 
 }  // namespace gyrocosim::dds

@@ -38,6 +38,8 @@ void check_header(const char* topic, std::uint64_t run_id, std::int64_t step, st
 void check_fields(const char* topic, std::int64_t step, const Field* fields, std::size_t count, bool sending);
 void report_corruption(const char* topic, const Corruption& corruption);
 void report_discarded(const char* topic, msg::Role producer);
+// The first endpoint deleted marks the way out: arms the exit watchdog (exit.hpp).
+void on_endpoint_deleted() noexcept;
 
 template <class Msg>
 class Writer : public Endpoint {
@@ -54,6 +56,7 @@ class Writer : public Endpoint {
     session_.add(this);
   }
   ~Writer() override {
+    on_endpoint_deleted();
     if (std::uncaught_exceptions() > 0) session_.deliver_before_teardown(writer_);
     session_.remove(this);
     delete_data_writer(session_, writer_);
@@ -119,6 +122,7 @@ class Reader : public Endpoint {
     session_.add(this);
   }
   ~Reader() override {
+    on_endpoint_deleted();
     session_.remove(this);
     delete_data_reader(session_, reader_);
   }

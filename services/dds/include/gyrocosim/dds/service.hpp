@@ -1,9 +1,6 @@
 #pragma once
 // What every service's main() shares: the command line, loading the scenario, the
-// session, and turning every way out into a message and an exit code:
-//   0 the run finished; 1 this service failed (usage, configuration, start-up, DDS,
-//   physics, bad sample); 2 it stopped because another service failed or was lost;
-//   128 + signal when interrupted by SIGINT/SIGTERM.
+// session, and turning every way out into a message and an exit code (exit.hpp).
 #include <chrono>
 #include <cstdint>
 #include <functional>
@@ -11,12 +8,10 @@
 #include <string>
 
 #include "gyrocosim/config/scenario.hpp"
+#include "gyrocosim/dds/exit.hpp"
 #include "gyrocosim/dds/session.hpp"
 
 namespace gyrocosim::dds {
-
-inline constexpr int kExitFailed = 1;
-inline constexpr int kExitPeerFailed = 2;
 
 struct Options {
   std::string scenario_path;
@@ -53,7 +48,6 @@ int service_main(int argc, char** argv, msg::Role role, const char* program, con
 class Pacer {
  public:
   Pacer(const config::Pace& pace, Session& session) : pace_(pace), session_(session) {}
-  void wait_for_step(std::int64_t step);
   // When step `step` may start (the distant past when the pace is fast).
   std::chrono::steady_clock::time_point due(std::int64_t step) const;
 

@@ -1,11 +1,14 @@
 #pragma once
-// TEST ONLY fault injection, so that the receivers' checks can be tested with real
-// processes (tests/integration/bad_samples.sh):
+// TEST ONLY fault injection, so that the receivers' checks and the exit watchdog can be
+// tested with real processes (tests/integration/bad_samples.sh, exit_watchdog.sh):
 //   GYROCOSIM_TEST_CORRUPT=LABEL:STEP:FIELD=VALUE
 // makes the service that writes topic LABEL (vehicle, instruments, measurements, truth,
 // torques) send one wrong sample at step STEP, after its own checks: FIELD is one of the
 // topic's data fields (VALUE nan, inf, -inf or a number), or `step` or `run_id` (VALUE an
 // integer: the header stamped instead). Unset in normal use; a malformed value is an error.
+//   GYROCOSIM_TEST_HANG_STOP=1
+// makes the way out of a service that stops on a failure hang once it has published why
+// (where it waits for the peers' acknowledgements; exit.hpp's watchdog then ends it).
 #include <cstdint>
 #include <optional>
 #include <string>
@@ -14,6 +17,7 @@
 namespace gyrocosim::dds {
 
 inline constexpr const char* kCorruptVariable = "GYROCOSIM_TEST_CORRUPT";
+inline constexpr const char* kHangStopVariable = "GYROCOSIM_TEST_HANG_STOP";
 
 struct Corruption {
   std::int64_t step = 0;
@@ -26,5 +30,8 @@ struct Corruption {
 // nothing if it is unset or names another topic. Throws std::invalid_argument naming the
 // variable if it is malformed.
 std::optional<Corruption> corruption_for(const char* label, const std::vector<std::string>& fields);
+
+// Never returns when GYROCOSIM_TEST_HANG_STOP=1 (after saying so on stderr).
+void hang_if_asked() noexcept;
 
 }  // namespace gyrocosim::dds
