@@ -6,19 +6,20 @@
 # gyro-sim's rows. (deploy/run.sh on the first case: run_script.sh.)
 source "$(dirname "${BASH_SOURCE[0]}")/lib.sh"
 
-# scenario|the plant's error
+# scenario|the guard's message (an ERE; the value at which it fired is whatever gyro-sim
+# found, and the distributed plant must find the very same)
 cases=(
-  "plant_singular|gyrosphere singular: |cos(beta)| = 6.9887265825030683e-07 is below the guard min_cos_beta = 1e-06; (1.1) cannot be solved for the rates"
-  "plant_singular_delta|gyrosphere singular: |sin(eps - delta)| = 1.7453294365310512e-10 is below the guard min_sin_eps_minus_delta = 1e-06; (1.1) cannot be solved for the rates"
+  "plant_singular|gyrosphere singular: \|cos\(beta\)\| = [0-9.e+-]+ is below the guard min_cos_beta = 1e-06; \(1\.1\) cannot be solved for the rates"
+  "plant_singular_delta|gyrosphere singular: \|sin\(eps - delta\)\| = [0-9.e+-]+ is below the guard min_sin_eps_minus_delta = 1e-06; \(1\.1\) cannot be solved for the rates"
 )
 for c in "${cases[@]}"; do
-  IFS='|' read -r name expected <<< "$c"
+  IFS='|' read -r name pattern <<< "$c"
   scenario="$SCENARIOS/$name.yaml"
   local_dir="$WORK/$name-local"
   code=0
   "$BIN/gyro-sim" "$scenario" --out "$local_dir" > "$WORK/$name-local.log" 2>&1 || code=$?
   [ "$code" -eq 1 ] || fail "$name: gyro-sim exited $code, expected 1"
-  grep -qF "$expected" "$WORK/$name-local.log" || fail "$name: gyro-sim: $(cat "$WORK/$name-local.log")"
+  expected="$(grep -oE -m 1 "$pattern" "$WORK/$name-local.log")" || fail "$name: gyro-sim: $(cat "$WORK/$name-local.log")"
   check_tables "$local_dir" "$local_dir" --status failed
 
   out="$WORK/$name-dds"

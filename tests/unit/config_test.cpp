@@ -116,6 +116,14 @@ TEST(Scenario, OutOfRangeValues) {
   expect_error(replace(kValid, "pace: fast", "pace: -2"), {"cosim.pace", "-2"});
   expect_error(replace(kValid, "beta_deg: 0", "beta_deg: 90"), {"gyrosphere.initial.beta_deg", "(-90, 90)"});
   expect_error(replace(kValid, "delta_deg: 0", "delta_deg: 45"), {"gyrosphere.initial.delta_deg", "(-45, 45)"});
+  const std::string with_solver = replace(kValid, "delta_deg: 0}}", "delta_deg: 0}, solver: {initial_step: -1e-7}}");
+  expect_error(with_solver, {"gyrosphere.solver.initial_step", "-1e-7", "[0, 1]"});
+}
+
+TEST(Scenario, SolverInitialStepDefaultsAndCanBeSet) {
+  EXPECT_DOUBLE_EQ(parse_scenario(kValid, "ok.yaml").gyrosphere.solver.initial_step, 1e-7);
+  const auto s = parse_scenario(replace(kValid, "delta_deg: 0}}", "delta_deg: 0}, solver: {initial_step: 0}}"), "ok.yaml");
+  EXPECT_EQ(s.gyrosphere.solver.initial_step, 0.0);
 }
 
 TEST(Scenario, LegsMustBeWholeStepsCoverTheRunAndStayOffThePole) {

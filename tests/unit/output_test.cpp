@@ -28,7 +28,7 @@ fs::path temp_dir() {
 }
 }  // namespace
 
-TEST(Csv, SeventeenDigitsReadBackExactly) {
+TEST(Csv, NumbersReadBackExactly) {
   const double values[] = {M_PI, -1.0 / 3.0, 1e-300, 6.02214076e23};
   const std::string row = gyrocosim::output::format_row(42, 0.1 * 3, values, 4);
   std::stringstream in(row);
@@ -58,7 +58,7 @@ TEST(Csv, TablesHaveTheContractHeadersAndOneRowPerStep) {
   }
   EXPECT_EQ(read_all(dir / "truth.csv").substr(0, 28), "step,t,alpha,beta,gamma,delt");
   EXPECT_EQ(read_all(dir / "measurements.csv"),
-            "step,t,beta,gamma,psi_plus_alpha\n0,0,5,6,7\n1,0.10000000000000001,5,6,7\n2,0.20000000000000001,5,6,7\n");
+            "step,t,beta,gamma,psi_plus_alpha\n0,0,5,6,7\n1,0.1,5,6,7\n2,0.2,5,6,7\n");
   EXPECT_EQ(read_all(dir / "torques.csv").substr(0, 33), "step,t,m_zeta,m_xstar,m_z,m_y1\n0,");
   EXPECT_EQ(read_all(dir / "vehicle.csv").substr(0, 38), "step,t,lat,lon,vn,ve,course,speed\n0,0,");
   fs::remove_all(dir);

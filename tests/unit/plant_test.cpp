@@ -54,12 +54,13 @@ struct Step {
 };
 
 // Large torques and fast motion so that every state moves by a sizeable amount per step.
-void expect_plant_matches_rk4(GyroModel model, const GyroParams& gyro, std::uint64_t seed) {
+void expect_plant_matches_rk4(GyroModel model, const GyroParams& gyro, std::uint64_t seed,
+                              const SolverConfig& solver = SolverConfig{}) {
   std::mt19937_64 rng(seed);
   std::uniform_real_distribution<double> u(-1.0, 1.0);
   const EarthParams earth;
   const GyroAngles initial = model == GyroModel::two_rotor ? GyroAngles{0.4, -0.3, 0.2, 0.1} : GyroAngles{0.4, -0.3, 0, 0};
-  const auto plant = make_plant(model, gyro, earth, initial, SolverConfig{});
+  const auto plant = make_plant(model, gyro, earth, initial, solver);
   State reference{initial.alpha, initial.beta, initial.gamma, initial.delta, 0.0};
   const double dt = 0.1;
   for (int k = 0; k < 5; ++k) {
@@ -97,6 +98,17 @@ TEST(Plant, SingleRotorCvodeMatchesIndependentRk4) {
   single.epsilon = 0.0;
   single.kappa = 0.0;
   expect_plant_matches_rk4(GyroModel::single_rotor, single, 8);
+}
+
+// The first internal step after each restart only changes the cost: CVODE's own estimate
+// (0) and one far too large (the error test must shrink it) give the same accuracy.
+TEST(Plant, AccuracyDoesNotDependOnTheInitialStep) {
+  for (double h0 : {0.0, 1e-3}) {
+    SolverConfig solver;
+    solver.initial_step = h0;
+    SCOPED_TRACE("initial_step " + std::to_string(h0));
+    expect_plant_matches_rk4(GyroModel::two_rotor, GyroParams{}, 7, solver);
+  }
 }
 
 // The output is exactly at dt: one step of 0.1 s equals ten of 0.01 s (same held inputs).
@@ -242,6 +254,13 @@ TEST(Plant, BadArgumentsAreRefused) {
   SolverConfig bad;
   bad.rtol = -1.0;
   EXPECT_THROW(make_plant(GyroModel::two_rotor, GyroParams{}, EarthParams{}, GyroAngles{}, bad), std::invalid_argument);
+  for (double h0 : {-1e-7, std::numeric_limits<double>::quiet_NaN()}) {
+    SolverConfig bad_step;
+    bad_step.initial_step = h0;
+    EXPECT_THROW(make_plant(GyroModel::two_rotor, GyroParams{}, EarthParams{}, GyroAngles{}, bad_step),
+                 std::invalid_argument)
+        << h0;
+  }
   GyroAngles nan_start;
   nan_start.beta = std::numeric_limits<double>::quiet_NaN();
   EXPECT_THROW(make_plant(GyroModel::two_rotor, GyroParams{}, EarthParams{}, nan_start, SolverConfig{}),

@@ -30,7 +30,7 @@ std::string resolved_json(const Scenario& s) {
       << ", \"initial\": {\"alpha\": " << n(g.initial.alpha) << ", \"beta\": " << n(g.initial.beta)
       << ", \"gamma\": " << n(g.initial.gamma) << ", \"delta\": " << n(g.initial.delta) << "}"
       << ", \"solver\": {\"rtol\": " << n(g.solver.rtol) << ", \"atol\": " << n(g.solver.atol)
-      << ", \"max_steps\": " << g.solver.max_steps << "}}";
+      << ", \"max_steps\": " << g.solver.max_steps << ", \"initial_step\": " << n(g.solver.initial_step) << "}}";
   }
   if (s.present & kCorrection) {
     const auto& c = s.correction;

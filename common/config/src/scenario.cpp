@@ -76,6 +76,7 @@ void parse_gyrosphere(const MapReader& r, GyrosphereConfig& g) {
     g.solver.rtol = s.number_or("rtol", g.solver.rtol, Range{1e-15, 1e-2, false, false});
     g.solver.atol = s.number_or("atol", g.solver.atol, Range{0.0, 1e-2, true, false});
     g.solver.max_steps = s.integer_or("max_steps", g.solver.max_steps, Range{1.0, 1e9, false, false});
+    g.solver.initial_step = s.number_or("initial_step", g.solver.initial_step, Range{0.0, 1.0, false, false});
     s.reject_unknown_keys();
   }
   r.reject_unknown_keys();

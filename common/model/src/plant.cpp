@@ -87,6 +87,9 @@ void validate(const GyroParams& gyro, const EarthParams& earth, const GyroAngles
   if (!(std::isfinite(solver.rtol) && solver.rtol > 0.0)) bad << "solver rtol = " << solver.rtol << " must be finite and > 0; ";
   if (!(std::isfinite(solver.atol) && solver.atol > 0.0)) bad << "solver atol = " << solver.atol << " must be finite and > 0; ";
   if (solver.max_steps <= 0) bad << "solver max_steps = " << solver.max_steps << " must be > 0; ";
+  if (!(std::isfinite(solver.initial_step) && solver.initial_step >= 0.0)) {
+    bad << "solver initial_step = " << solver.initial_step << " must be finite and >= 0 (0: CVODE's estimate); ";
+  }
   const std::string problems = bad.str();
   if (!problems.empty()) throw std::invalid_argument("make_plant: " + problems);
 }
@@ -112,6 +115,7 @@ class CvodePlant final : public Plant {
     check_cvode(CVodeSStolerances(mem, solver.rtol, solver.atol), "CVodeSStolerances");
     check_cvode(CVodeSetUserData(mem, this), "CVodeSetUserData");
     check_cvode(CVodeSetMaxNumSteps(mem, solver.max_steps), "CVodeSetMaxNumSteps");
+    check_cvode(CVodeSetInitStep(mem, solver.initial_step), "CVodeSetInitStep");  // kept by CVodeReInit
     solver_.reset(check_created(SUNNonlinSol_FixedPoint(y_.get(), 0, context_.get()), "SUNNonlinSol_FixedPoint"));
     check_cvode(CVodeSetNonlinearSolver(mem, solver_.get()), "CVodeSetNonlinearSolver");
   }

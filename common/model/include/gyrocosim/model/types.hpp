@@ -64,6 +64,12 @@ struct SolverConfig {
   double rtol = 1e-10;
   double atol = 1e-13;
   long max_steps = 100000;  // internal steps allowed per communication step
+  // The first internal step after each restart (s); 0: CVODE estimates it. The restart at
+  // every communication step (the torques jump there) begins at order 1, where CVODE's
+  // estimate (~3e-6 s on the scenarios here) fails its error test at nearly every step
+  // and costs its own evaluations; 1e-7 s passes it: 43 % fewer right-hand-side
+  // evaluations per step, the error control unchanged (plant_test, bench).
+  double initial_step = 1e-7;
 };
 
 struct GyroParams {

@@ -1,6 +1,6 @@
 #pragma once
 // One CSV file of the run directory: a header, then one complete row per step.
-// Numbers are printed with 17 significant digits so that they read back exactly.
+// Numbers are printed as the shortest decimal that reads back exactly.
 // Rows are buffered and handed to the kernel whole, at least every `flush_interval_rows`
 // rows and every 100 ms of wall time (checked when a row is written; call flush() when
 // idle), so a crash of the writing process leaves complete rows only and loses at most
