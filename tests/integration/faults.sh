@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
 # faults.sh BIN DOMAIN WORK SERVICE SIGNAL: a service killed (KILL) or hung (STOP) in the
-# middle of a deploy/run.sh run (paced at 20 x real time, cosim.liveliness_timeout 2 s).
+# middle of a deploy/run.sh run (paced at 20 x real time, the default cosim.liveliness_timeout 5 s).
 # Checks: every other service reports the loss within the lease (+ margin), naming the
 # lost service and the steps completed, and exits 2; run.sh exits non-zero naming it and
 # stops everything (also the stopped one); the logger's tables are valid, a prefix of
@@ -11,8 +11,12 @@ source "$(dirname "${BASH_SOURCE[0]}")/lib.sh"
 [ $# -eq 2 ] || fail "usage: faults.sh BIN DOMAIN WORK SERVICE KILL|STOP"
 victim="$1"
 signal="$2"
-# GYROCOSIM_FAULT_LEASE_S=5 measures with the default lease (the run lasts 9 s: at most 6).
-lease_s="${GYROCOSIM_FAULT_LEASE_S:-2}"
+# The default lease, not a shorter one for speed: a process killed while it holds the lock
+# of its shared-memory port stalls every sender to that port for 1 s in Fast DDS 2.9.1
+# (its interprocess mutexes time out: "owner died without unlocking?"), and with a 2 s
+# lease that stall made a healthy plant look lost in CI. GYROCOSIM_FAULT_LEASE_S=N tries
+# another lease (the run lasts 9 s: at most 6).
+lease_s="${GYROCOSIM_FAULT_LEASE_S:-5}"
 [[ "$lease_s" =~ ^[1-6]$ ]] || fail "GYROCOSIM_FAULT_LEASE_S=$lease_s: expected a whole number of seconds in [1, 6]"
 # The lease runs from the last assertion (every lease / 4) to its expiry; allow 1.5 s on
 # top for a loaded machine. A detection through the participant lease (10 s) or a
