@@ -204,8 +204,10 @@ def to_unit(b, unit, field="cpu_time"):
 
 def assemble(work, out):
     meta = load(os.path.join(work, "meta.json"))
-    ping = load(os.path.join(work, "pingpong.json"))
-    ping_inline = load(os.path.join(work, "pingpong-inline.json"), required=False)
+    # The limit is the ping-pong with the services' own waiting scheme: answered in the
+    # callback, as the step loop runs the steps (the former scheme is kept beside it).
+    ping = load(os.path.join(work, "pingpong-inline.json"))
+    ping_slice = load(os.path.join(work, "pingpong.json"), required=False)
     kernels = kernel_figures(os.path.join(work, "kernels.json"))
     cosim = load(os.path.join(work, "cosim.summary.json"))
     steps_t = load(os.path.join(work, "cosim.steps.json"), required=False)
@@ -291,8 +293,9 @@ def assemble(work, out):
         "dds_rtt_p99_us": ping["p99_us"],
         "dds_rtt_mean_us": ping["mean_us"],
         "dds_rtt_samples": ping["samples"],
-        "dds_rtt_inline_p50_us": ping_inline["p50_us"] if ping_inline else None,
-        "dds_rtt_inline_p99_us": ping_inline["p99_us"] if ping_inline else None,
+        "dds_rtt_waiting_scheme": "inline (answered in on_data_available, as the services' step loop)",
+        "dds_rtt_slice_p50_us": ping_slice["p50_us"] if ping_slice else None,
+        "dds_rtt_slice_p99_us": ping_slice["p99_us"] if ping_slice else None,
         "cosim_step_p50_us": p50,
         "cosim_step_p99_us": p99,
         "cosim_step_mean_us": mean_us,
@@ -307,7 +310,7 @@ def assemble(work, out):
         "cosim_rtf": cosim["simulated_s"] / wall,
         "cosim_equals_local": equal,
         "cosim_step_p50_over_rtt_p50": (p50 / ping["p50_us"]) if p50 else None,
-        "cosim_step_p50_over_rtt_inline_p50": (p50 / ping_inline["p50_us"]) if p50 and ping_inline else None,
+        "cosim_step_p50_over_rtt_slice_p50": (p50 / ping_slice["p50_us"]) if p50 and ping_slice else None,
         "cosim_step_mean_over_rtt_mean": mean_us / ping["mean_us"],
         "local_steps_per_s": sps(local_default) if local_default else sps(local_voyage),
         "local_steps_per_s_default": sps(local_default),
@@ -357,13 +360,13 @@ def print_table(r):
     if load and load[0] > 0.5:
         print(f"  note: load average {load[0]:.2f} at the start (other work on this machine): times are noisy")
     rows = [
-        ("DDS round trip p50 / p99 (ping-pong)", f"{fmt(r['dds_rtt_p50_us'])} / {fmt(r['dds_rtt_p99_us'])} us"),
-        ("  same, answered in the callback (inline)", f"{fmt(r['dds_rtt_inline_p50_us'])} / {fmt(r['dds_rtt_inline_p99_us'])} us"),
+        ("DDS round trip p50 / p99 (ping-pong, inline)", f"{fmt(r['dds_rtt_p50_us'])} / {fmt(r['dds_rtt_p99_us'])} us"),
+        ("  same, main thread woken per sample (slice)", f"{fmt(r['dds_rtt_slice_p50_us'])} / {fmt(r['dds_rtt_slice_p99_us'])} us"),
         ("co-simulation step p50 / p99", f"{fmt(r['cosim_step_p50_us'])} / {fmt(r['cosim_step_p99_us'])} us"),
         ("  (the uprobe adds about, per step)", f"{fmt((r['cosim_step_timed_run'] or {}).get('probe_overhead_us'))} us"),
         ("co-simulation step mean (wall / steps)", f"{fmt(r['cosim_step_mean_us'])} us"),
         ("step p50 / RTT p50 (target <= 1.3)", fmt(r["cosim_step_p50_over_rtt_p50"], ".2f")),
-        ("step p50 / inline RTT p50", fmt(r["cosim_step_p50_over_rtt_inline_p50"], ".2f")),
+        ("step p50 / slice RTT p50", fmt(r["cosim_step_p50_over_rtt_slice_p50"], ".2f")),
         ("co-simulation steps/s, RTF at dt = %g s" % r["cosim_dt_s"],
          f"{fmt(r['cosim_steps_per_s'], '.0f')}, {fmt(r['cosim_rtf'], '.0f')}"),
         ("co-simulation files == gyro-sim's", "yes" if r["cosim_equals_local"] else "NO"),
