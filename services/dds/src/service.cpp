@@ -1,9 +1,7 @@
 #include "gyrocosim/dds/service.hpp"
 
-#include <algorithm>
 #include <chrono>
 #include <cmath>
-#include <cstdlib>
 #include <iostream>
 #include <stdexcept>
 

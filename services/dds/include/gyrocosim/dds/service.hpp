@@ -44,16 +44,17 @@ using ServiceBody = std::function<void(ServiceContext&)>;
 // loop and session.finish()); reports any error on stderr and to the peers.
 int service_main(int argc, char** argv, msg::Role role, const char* program, const ServiceBody& body);
 
-// cosim.pace: keeps simulated time <= factor * wall time since the start (fast: never waits).
+// cosim.pace: when each step may start, so that simulated time stays <= factor * wall time
+// since the start (fast: at once). The plant's step loop waits for it.
 class Pacer {
  public:
-  Pacer(const config::Pace& pace, Session& session) : pace_(pace), session_(session) {}
+  Pacer(const config::Pace& pace, const Session& session) : pace_(pace), session_(session) {}
   // When step `step` may start (the distant past when the pace is fast).
   std::chrono::steady_clock::time_point due(std::int64_t step) const;
 
  private:
   config::Pace pace_;
-  Session& session_;
+  const Session& session_;
 };
 
 }  // namespace gyrocosim::dds
