@@ -192,6 +192,19 @@ TEST(TestCorruptionHook, ReadsFieldStepAndRunId) {
   EXPECT_FALSE(corruption("torques:300:m_z=nan", "vehicle").has_value());
 }
 
+TEST(TestCorruptionHook, ReadsWithhold) {
+  auto c = corruption("torques:1000:withhold", "torques");
+  ASSERT_TRUE(c.has_value());
+  EXPECT_TRUE(c->withhold);
+  EXPECT_EQ(c->step, 1000);
+  c = corruption("torques:300:m_z=nan", "torques");
+  ASSERT_TRUE(c.has_value());
+  EXPECT_FALSE(c->withhold);
+  EXPECT_FALSE(corruption("torques:1000:withhold", "vehicle").has_value());
+  EXPECT_NE(corruption_error("torques:x:withhold").find("STEP must be an integer >= 0"), std::string::npos);
+  EXPECT_NE(corruption_error("torques:3:withholding").find("missing ':' or '='"), std::string::npos);
+}
+
 TEST(TestCorruptionHook, RefusesMalformedValuesNamingTheVariable) {
   EXPECT_NE(corruption_error("torques:300").find("GYROCOSIM_TEST_CORRUPT=torques:300: missing ':' or '='"),
             std::string::npos);

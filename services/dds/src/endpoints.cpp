@@ -113,6 +113,11 @@ void report_discarded(const char* topic, msg::Role producer) {
 }
 
 void report_corruption(const char* topic, const Corruption& c) {
+  if (c.withhold) {
+    std::cerr << "TEST ONLY (" << kCorruptVariable << "): sending nothing more on topic '" << topic
+              << "' from step " << c.step << " on\n";
+    return;
+  }
   std::cerr << "TEST ONLY (" << kCorruptVariable << "): sending a corrupted sample of topic '" << topic
             << "' at step " << c.step << ": " << c.field << " = ";
   if (c.field == "step" || c.field == "run_id") {

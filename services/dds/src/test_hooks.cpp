@@ -18,7 +18,7 @@ const char* const kLabels[] = {"vehicle", "instruments", "measurements", "truth"
 
 [[noreturn]] void malformed(const std::string& text, const std::string& why) {
   throw std::invalid_argument(std::string(kCorruptVariable) + "=" + text + ": " + why +
-                              " (expected LABEL:STEP:FIELD=VALUE, test only)");
+                              " (expected LABEL:STEP:FIELD=VALUE or LABEL:STEP:withhold, test only)");
 }
 
 bool parse_integer(const std::string& text, long long& value) {
@@ -37,12 +37,11 @@ std::optional<Corruption> corruption_for(const char* label, const std::vector<st
   const std::string text = env;
   const auto colon1 = text.find(':');
   const auto colon2 = colon1 == std::string::npos ? colon1 : text.find(':', colon1 + 1);
-  const auto equals = colon2 == std::string::npos ? colon2 : text.find('=', colon2 + 1);
-  if (equals == std::string::npos) malformed(text, "missing ':' or '='");
+  const bool withhold = colon2 != std::string::npos && text.compare(colon2 + 1, std::string::npos, "withhold") == 0;
+  const auto equals = colon2 == std::string::npos || withhold ? std::string::npos : text.find('=', colon2 + 1);
+  if (equals == std::string::npos && !withhold) malformed(text, "missing ':' or '='");
   const std::string topic = text.substr(0, colon1);
   const std::string step_text = text.substr(colon1 + 1, colon2 - colon1 - 1);
-  const std::string field = text.substr(colon2 + 1, equals - colon2 - 1);
-  const std::string value = text.substr(equals + 1);
   if (std::find(std::begin(kLabels), std::end(kLabels), topic) == std::end(kLabels)) {
     malformed(text, "unknown topic '" + topic + "'");
   }
@@ -51,6 +50,10 @@ std::optional<Corruption> corruption_for(const char* label, const std::vector<st
   long long step = 0;
   if (!parse_integer(step_text, step) || step < 0) malformed(text, "STEP must be an integer >= 0");
   c.step = step;
+  c.withhold = withhold;
+  if (withhold) return c;
+  const std::string field = text.substr(colon2 + 1, equals - colon2 - 1);
+  const std::string value = text.substr(equals + 1);
   c.field = field;
   if (field == "step" || field == "run_id") {
     long long header = 0;

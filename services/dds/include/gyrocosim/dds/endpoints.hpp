@@ -72,6 +72,10 @@ class Writer : public Endpoint {
     sample.t_ns(step * config.dt_ns);
     const auto fields = Traits::fields(sample);
     check_fields(Traits::name, step, fields.data(), fields.size(), true);
+    if (corruption_ && corruption_->withhold && step >= corruption_->step) {
+      if (step == corruption_->step) report_corruption(Traits::name, *corruption_);
+      return;
+    }
     if (corruption_ && corruption_->step == step) corrupt(sample);
     session_.keep_alive();
     if (!writer_->write(&sample)) {
@@ -137,8 +141,8 @@ class Reader : public Endpoint {
         session_.keep_alive();
         return *sample;
       }
+      session_.on_idle();  // first: poll() may block in a send (a hung peer's shared-memory port)
       session_.poll();
-      session_.on_idle();
       reader_->wait_for_unread_message(eprosima::fastrtps::Duration_t(
           0, static_cast<std::uint32_t>(std::chrono::nanoseconds(kWaitSlice).count())));
     }

@@ -6,6 +6,9 @@
 // torques) send one wrong sample at step STEP, after its own checks: FIELD is one of the
 // topic's data fields (VALUE nan, inf, -inf or a number), or `step` or `run_id` (VALUE an
 // integer: the header stamped instead). Unset in normal use; a malformed value is an error.
+//   GYROCOSIM_TEST_CORRUPT=LABEL:STEP:withhold
+// makes that writer send nothing from step STEP on, as a producer stuck there while its
+// process and its DDS threads live on (logger_flush.sh: the loop stops at a known step).
 //   GYROCOSIM_TEST_HANG_STOP=1
 // makes the way out of a service that stops on a failure hang once it has published why
 // (where it waits for the peers' acknowledgements; exit.hpp's watchdog then ends it).
@@ -21,6 +24,7 @@ inline constexpr const char* kHangStopVariable = "GYROCOSIM_TEST_HANG_STOP";
 
 struct Corruption {
   std::int64_t step = 0;
+  bool withhold = false;    // send nothing from `step` on (no field, no value)
   std::string field;        // a data field, "step" or "run_id"
   double value = 0.0;       // a data field's value
   std::uint64_t header = 0; // the step or run id stamped instead
