@@ -11,8 +11,8 @@ cosim "$plain" "$(new_run_id)" GYROCOSIM_PROFILE=local
 wait_for 240 "${COSIM_NAMES[@]}"
 cosim_ok "$plain"
 
-secure="$WORK/secure"
-secure_cosim "$secure" "$(new_run_id)"
+secure_start "$WORK/secure" "$(new_run_id)"
+secure="$SECURE_OUT"
 wait_for 240 "${COSIM_NAMES[@]}"
 unchanged "$secure"
 same_tables "$plain" "$secure"

@@ -18,9 +18,8 @@ grep -q "CN = gyrocosim-correction" <(openssl x509 -in "$rogue/correction/cert.p
   fail "the forged certificate verifies against the real CA"
 
 run_id="$(new_run_id)"
-out="$WORK/secure"
-secure_cosim "$out" "$run_id"
-under_way "$out"
+secure_start "$WORK/secure" "$run_id"
+out="$SECURE_OUT"
 intruder_start "$WORK/intruder.xml" "$run_id"
 wait_for 240 "${COSIM_NAMES[@]}"
 intruder_stop

@@ -29,17 +29,41 @@ secure_cosim() {
 }
 
 # under_way OUT_DIR: returns once the logger of the cosim writing OUT_DIR has recorded
-# 100 steps: the secure handshakes among the services are over.
+# 100 steps (the secure handshakes among the services are over); returns 1 if a service
+# of it stopped before.
 under_way() {
   local t n
   for t in $(seq 600); do
     [ -f "$1/truth.csv" ] && [ "$(wc -l < "$1/truth.csv")" -gt 100 ] && return 0
-    for n in "${COSIM_NAMES[@]}"; do
-      exited "${PID[$n]}" && { tail -n 5 "$1"/logs/*.log >&2; fail "$n stopped before the run was under way"; }
-    done
+    for n in "${COSIM_NAMES[@]}"; do exited "${PID[$n]}" && return 1; done
     sleep 0.1
   done
   fail "the run writing $1 had not recorded 100 steps after 60 s"
+}
+
+# secure_start OUT_DIR RUN_ID: secure_cosim, returning once it is under way; sets
+# SECURE_OUT to the directory of the run that is. Fast DDS 2.9.1's secure discovery now
+# and then leaves two services unmatched past the 30 s peer timeout when CI runs other
+# tests alongside (about once in 30-50 secure start-ups there; not in 30 concurrent ones
+# by hand): the run then fails in start-up, each service naming what it still waited
+# for (before the intruder, in the tests that start it later). That one failure is said
+# and retried once, same run id (its services are gone), in OUT_DIR-retry; a second one,
+# or any other failure, fails the test.
+secure_start() {
+  SECURE_OUT="$1"
+  secure_cosim "$SECURE_OUT" "$2"
+  under_way "$SECURE_OUT" && return 0
+  wait_for 60 "${COSIM_NAMES[@]}"
+  tail -n 5 "$SECURE_OUT"/logs/*.log >&2
+  grep -q "start-up failed after .*seen but not ready (endpoints not matched)" "$SECURE_OUT"/logs/*.log ||
+    fail "the secure run writing $SECURE_OUT stopped before it was under way"
+  echo "NOTE: the secure services did not all match within the peer timeout (Fast DDS 2.9.1 secure" \
+       "discovery, see tests/security/lib.sh); starting the secure run once more" >&2
+  SECURE_OUT="$1-retry"
+  secure_cosim "$SECURE_OUT" "$2"
+  under_way "$SECURE_OUT" && return 0
+  tail -n 5 "$SECURE_OUT"/logs/*.log >&2
+  fail "the secure run writing $SECURE_OUT stopped before it was under way (the second start)"
 }
 
 # render OUT_FILE ARGS...: a secure profile (secure.xml) for a participant of the tests,

@@ -36,9 +36,9 @@ fi
 echo "control (no security): the intruder's torques reached the plant: $reached"
 
 run_id="$(new_run_id)"
-secure="$WORK/secure"
 intruder_start "$PROFILES/local.xml" "$run_id"
-secure_cosim "$secure" "$run_id"
+secure_start "$WORK/secure" "$run_id"
+secure="$SECURE_OUT"
 wait_for 240 "${COSIM_NAMES[@]}"
 intruder_stop
 expect participant = created

@@ -13,9 +13,8 @@ source "$(dirname "${BASH_SOURCE[0]}")/lib.sh"
 
 render "$WORK/logger-identity.xml" --security-dir "$CERTS" --identity logger
 run_id="$(new_run_id)"
-out="$WORK/logger-identity"
-secure_cosim "$out" "$run_id"
-under_way "$out"
+secure_start "$WORK/logger-identity" "$run_id"
+out="$SECURE_OUT"
 intruder_start "$WORK/logger-identity.xml" "$run_id"
 wait_for 240 "${COSIM_NAMES[@]}"
 intruder_stop
@@ -40,9 +39,8 @@ openssl smime -sign -text -in "$WORK/self-granted.xml" -out "$WORK/self-granted.
 render "$WORK/self-granted-profile.xml" --security-dir "$CERTS" --identity logger \
   --permissions-ca "$rogue/ca/ca.cert.pem" --governance "$rogue/governance.p7s" --permissions "$WORK/self-granted.p7s"
 run_id="$(new_run_id)"
-out="$WORK/self-granted"
-secure_cosim "$out" "$run_id"
-under_way "$out"
+secure_start "$WORK/self-granted" "$run_id"
+out="$SECURE_OUT"
 intruder_start "$WORK/self-granted-profile.xml" "$run_id"
 wait_for 240 "${COSIM_NAMES[@]}"
 intruder_stop

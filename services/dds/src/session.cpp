@@ -284,8 +284,19 @@ void Session::stop_because(const std::string& reason) {
   // may take a moment more.
   std::cerr << config_.program << ": stopped: " << reason
             << (last_done_ >= 0 ? " (this service completed every step up to " + std::to_string(last_done_) + ")"
-                                : std::string(" (this service completed no step)"))
-            << "\n";
+                                : std::string(" (this service completed no step)"));
+  // Stopped in start-up: which of its own endpoints never matched tells which pair of
+  // services did not discover (or, secured, authenticate) each other.
+  if (!started_) {
+    std::string own;
+    try {
+      own = own_unmatched();
+    } catch (const std::exception& e) {
+      own = e.what();  // a second writer on a topic: the reason given stays the first failure
+    }
+    if (!own.empty()) std::cerr << "; at that moment this service still waited for: " << own;
+  }
+  std::cerr << "\n";
   throw PeerError(reason);
 }
 
