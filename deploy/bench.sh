@@ -136,8 +136,7 @@ cleanup() {
   trap - EXIT INT TERM
   stop_pids
   [ -z "$probe" ] || perf probe -q -d "$probe" > /dev/null 2>&1 || true
-  fastdds shm clean > /dev/null 2>&1 || true
-  local left
+  local left   # ours only: no `fastdds shm clean` (see run.sh's clean_shm)
   left="$(shm_ours_unused)"
   if [ -n "$left" ]; then
     echo "bench.sh: removing shared-memory files left behind: $left" >&2

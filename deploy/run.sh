@@ -112,9 +112,11 @@ clean_shm() {
   left="$(shm_leftovers "$track" "$domain")"
   [ -z "$left" ] && return 0
   echo "run.sh: removing $(wc -l <<< "$left") Fast DDS shared-memory file(s) left by this run" >&2
-  fastdds shm clean > /dev/null 2>&1 || true
-  left="$(shm_leftovers "$track" "$domain")"
-  [ -z "$left" ] || rm -f $left
+  # Only this run's own files: `fastdds shm clean` would also take the files of other
+  # runs on this host that are being created or locked at that moment (it tries an
+  # exclusive lock on every lock file), and a participant then listens on a port file
+  # its peers no longer find: a run that never discovers itself (seen under ctest -j4).
+  rm -f $left
   left="$(shm_leftovers "$track" "$domain")"
   [ -z "$left" ] || { echo "run.sh: could not remove: $left" >&2; return 1; }
 }

@@ -228,7 +228,7 @@ start_run() {
 
 # clean_run_shm: after a run whose services were killed or stopped on a failure, removes
 # the /dev/shm files of this test that nobody uses any more, as deploy/run.sh does after
-# every run (fastdds shm clean, then the run's own files); fails if any stays. Fast DDS
+# every run (only the run's own files: see clean_shm there); fails if any stays. Fast DDS
 # leaves the files of a killed participant, and now and then port files when several
 # participants go away at the same moment; left on the domain, a port file can even
 # hand a stale message of the last run to the next participant that opens it.
@@ -237,9 +237,7 @@ clean_run_shm() {
   left="$(shm_leftovers "$SHM_TRACK" "$DOMAIN")"
   [ -z "$left" ] && return 0
   echo "removing $(wc -l <<< "$left") /dev/shm file(s) left by the stopped services"
-  fastdds shm clean > /dev/null 2>&1 || true
-  left="$(shm_leftovers "$SHM_TRACK" "$DOMAIN")"
-  [ -z "$left" ] || rm -f $left
+  rm -f $left
   left="$(shm_leftovers "$SHM_TRACK" "$DOMAIN")"
   [ -z "$left" ] || fail "could not remove: $left"
 }

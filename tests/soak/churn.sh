@@ -23,10 +23,12 @@ done
 set -- "$bin" "$domain" "$work"
 source "$repo/tests/integration/lib.sh"
 
-# 40 s of the integration flight (400 steps) at 20 x real time: each run is mostly
-# start-up and shutdown, with 2 s in between to look at the running services.
+# 40 s of the integration flight (400 steps) at 8 x real time: each run is mostly
+# start-up and shutdown, with 5 s in between to look at the running services. (At 20 x,
+# 2 s, a script starved by a loaded machine (ctest -j4) looked only once the services
+# were done or closing their files, and found a service gone or fewer fds.)
 scenario="$WORK/churn.yaml"
-edit_scenario "$SCENARIOS/flight_short.yaml" "$scenario" "duration: 180, pace: fast=>duration: 40, pace: 20"
+edit_scenario "$SCENARIOS/flight_short.yaml" "$scenario" "duration: 180, pace: fast=>duration: 40, pace: 8"
 "$BIN/gyro-sim" "$scenario" --out "$WORK/local" > "$WORK/local.log" 2>&1 || fail "gyro-sim: $(cat "$WORK/local.log")"
 services=(trajectory plant correction logger)
 declare -A first_fds
@@ -41,7 +43,7 @@ for i in $(seq "$runs"); do
   ALL_PIDS+=("$runner")
   # In the middle of the run (all endpoints matched, files open): fds and /dev/shm files.
   fds=""
-  until [ -f "$out/truth.csv" ] && [ "$(wc -l < "$out/truth.csv")" -ge 100 ]; do
+  until [ -f "$out/truth.csv" ] && [ "$(wc -l < "$out/truth.csv")" -ge 50 ]; do
     exited "$runner" && fail "run $i: run.sh ended before the run could be sampled: $(cat "$WORK/run.out")"
     [ $((($(date +%s%N) - begin) / 1000000000)) -lt 120 ] || fail "run $i: no progress within 120 s"
     sleep 0.02
@@ -59,6 +61,9 @@ for i in $(seq "$runs"); do
       fail "run $i: $s has $n open fds, run 1 had ${first_fds[$s]}"
     fi
   done
+  # A sample is of the middle only if the logger was still writing after it.
+  [ "$(wc -l < "$out/truth.csv")" -lt 402 ] ||
+    fail "run $i: sampled only after the last step was written (a machine too loaded to sample the run)"
   shm_now="$(wc -l < "$WORK/shm-sample")"
   code=0
   wait "$runner" || code=$?
