@@ -21,7 +21,12 @@ for s in trajectory plant correction logger; do
   profile="$(ls "$GYROCOSIM_RUNTIME_DIR/$s-local-secure-"*.xml)"
   grep -q "<value>builtin.PKI-DH</value>" "$profile" || fail "$profile: no authentication plugin"
   grep -q "<value>file://$CERTS/$s/cert.pem</value>" "$profile" || fail "$profile: not the identity of $s"
-  ! grep -q "SECURITY" "$secure/logs/$s.log" || fail "$s logged security errors: $(grep SECURITY "$secure/logs/$s.log")"
+  # One message is Fast DDS 2.9.1's own teardown race, not a security failure: a reader
+  # being deleted (already unknown to the crypto plugin) still sends an ACKNACK, which
+  # cannot be encrypted (seen once in CI, at the trajectory's end of run). Any other
+  # security message fails.
+  errors="$(grep "SECURITY" "$secure/logs/$s.log" | grep -v "Cannot find local reader.*encode_reader_submessage" || true)"
+  [ -z "$errors" ] || fail "$s logged security errors: $errors"
 done
 echo "secure run identical to gyro-sim and to the run without security;" \
      "step time $(step_time "$plain") ms without, $(step_time "$secure") ms with security (wall_s / steps)"
