@@ -121,6 +121,13 @@
       <times>
         <!-- Acknowledgements free the writer's history: ask for them often (default 3 s). -->
         <heartbeatPeriod><sec>0</sec><nanosec>50000000</nanosec></heartbeatPeriod>
+        <!-- Ignore NACKs for a sample sent less than 1 ms ago (default 0). Fast DDS 2.9.1
+             arms this timer for each reader at every send unless it is already armed:
+             with 0 it expired at once, and every sample woke the participant's event
+             thread, which then fought the sending thread for the writer's lock (a third
+             of the plant's futex calls). A lost sample is still repaired, at worst at the
+             next heartbeat. Measured: README, Performance. -->
+        <nackSupressionDuration><sec>0</sec><nanosec>1000000</nanosec></nackSupressionDuration>
       </times>
       <historyMemoryPolicy>PREALLOCATED</historyMemoryPolicy>
     </data_writer>
