@@ -133,9 +133,9 @@ cat > "$out/permissions.xml" <<EOF
      xsi:noNamespaceSchemaLocation="http://www.omg.org/spec/DDS-SECURITY/20170901/omg_shared_ca_permissions.xsd">
   <permissions>
 $(grant trajectory "vehicle instruments status" "status")
-$(grant plant "measurements truth status" "vehicle torques status")
+$(grant plant "measurements records status" "vehicle torques status")
 $(grant correction "torques status" "instruments measurements status")
-$(grant logger "status" "vehicle instruments measurements truth torques status")
+$(grant logger "status" "records status")
   </permissions>
 </dds>
 EOF

@@ -20,7 +20,7 @@ void run(dds::ServiceContext& context) {
   dds::StepLoop loop(session);  // before the endpoints: outlives them
   dds::Reader<msg::Instruments> instruments(session);
   dds::Reader<msg::Measurement> measurements(session);
-  dds::Writer<msg::Torques> torques(session, 2);  // plant, logger
+  dds::Writer<msg::Torques> torques(session, 1);  // plant
 
   session.start();
   const std::int64_t last = scenario.cosim.steps;

@@ -1,5 +1,6 @@
-// gyro-logger: takes every sample of every topic, in step order, and writes the run
-// directory (truth.csv, measurements.csv, torques.csv, vehicle.csv, summary.json, plots).
+// gyro-logger: takes the plant's record of every step (topic records: the step's motion,
+// true state, measurement and torques), in step order, and writes the run directory
+// (truth.csv, measurements.csv, torques.csv, vehicle.csv, summary.json, plots).
 // It is off the critical path: nobody waits for it per step; it reports its progress
 // every kProgressInterval steps and the others stay a bounded number of steps ahead.
 // The run is finished only when every row is on disk and summary.json is written.
@@ -109,11 +110,7 @@ void run(dds::ServiceContext& context) {
   std::filesystem::create_directories(dir);
   if (::access(dir.c_str(), W_OK) != 0) throw std::runtime_error(dir + ": the output directory is not writable");
   const DirectoryLock lock(dir);
-  dds::Reader<msg::Vehicle> vehicle(session);
-  dds::Reader<msg::Instruments> instruments(session);
-  dds::Reader<msg::Measurement> measurements(session);
-  dds::Reader<msg::Truth> truth(session);
-  dds::Reader<msg::Torques> torques(session);
+  dds::Reader<msg::Record> records(session);
 
   const std::int64_t last = scenario.cosim.steps;
   const std::int64_t dt_ns = scenario.cosim.dt_ns;
@@ -126,41 +123,22 @@ void run(dds::ServiceContext& context) {
   auto record = [&]() {
     summary.wall_s = std::chrono::duration<double>(Clock::now() - session.started_at()).count();
     summary.alpha = alpha.stats();
-    summary.samples_per_topic = {{"vehicle", vehicle.received()},
-                                 {"instruments", instruments.received()},
-                                 {"measurements", measurements.received()},
-                                 {"truth", truth.received()},
-                                 {"torques", torques.received()}};
+    summary.samples_per_topic = {{"records", records.received()}};
   };
 
   std::optional<output::RunTables> tables;  // created once this logger is part of the run
-  // The rows of step k, topic by topic in step order; a topic already taken for step k is
-  // skipped, so that a drain can resume in the middle of a step. Waits for each sample
-  // (`wait`) or returns false at the first that has not arrived.
+  // The rows of step k from its record. Waits for it (`wait`) or returns false if it has
+  // not arrived.
   auto record_step = [&](std::int64_t k, bool wait) -> bool {
+    std::optional<msg::Record> sample = wait ? std::optional(records.take(k)) : records.try_take(k);
+    if (!sample) return false;
     const double t = model::step_time_s(k, dt_ns);
-    auto next = [k, wait](auto& reader) { return wait ? std::optional(reader.take(k)) : reader.try_take(k); };
-    if (vehicle.received() == k) {
-      auto v = next(vehicle);
-      if (!v) return false;
-      tables->vehicle(k, t, dds::from_msg(*v));
-    }
-    if (instruments.received() == k && !next(instruments)) return false;  // checked and counted, no table
-    if (measurements.received() == k) {
-      auto m = next(measurements);
-      if (!m) return false;
-      tables->measurement(k, t, dds::from_msg(*m));
-    }
-    if (truth.received() == k) {
-      auto x = next(truth);
-      if (!x) return false;
-      const model::GyroAngles angles = dds::from_msg(*x);
-      tables->truth(k, t, angles);
-      alpha.add(t, angles.alpha);
-    }
-    auto m = next(torques);
-    if (!m) return false;
-    tables->torques(k, t, dds::from_msg(*m));
+    const dds::StepRecord r = dds::from_msg(*sample);
+    tables->vehicle(k, t, r.vehicle);
+    tables->measurement(k, t, r.measured);
+    tables->truth(k, t, r.truth);
+    tables->torques(k, t, r.torques);
+    alpha.add(t, r.truth.alpha);
     summary.last_step = k;
     session.step_done(k);
     return true;
@@ -197,10 +175,10 @@ void run(dds::ServiceContext& context) {
   std::int64_t k = 0;
   try {
     for (; k <= last; ++k) {
-      // Off the critical path, the logger need not wake up for every sample: when the
-      // last sample of this step (the torques) is not there yet, let a few steps
-      // accumulate, leaving the CPU to the loop. The flow control bounds how many.
-      if (torques.unread() == 0) {
+      // Off the critical path, the logger need not wake up for every sample: when this
+      // step's record is not there yet, let a few steps accumulate, leaving the CPU to
+      // the loop. The flow control bounds how many.
+      if (records.unread() == 0) {
         session.poll();
         std::this_thread::sleep_for(kBatchWait);
       }

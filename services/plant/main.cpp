@@ -1,10 +1,14 @@
 // gyro-plant: the gyrosphere on its stabilised platform. At step k it publishes what the
-// platform measures (the correction computer's input) and the true state (for the
-// record), waits for the torques computed from that measurement, and integrates (1.1)
-// over [t_k, t_k + dt) with them held, using the true motion of step k. It also keeps
-// the pace (cosim.pace) and stays at most kPlantLead steps ahead of the logger. The step
-// runs where its last input lands (dds::StepLoop): usually the torques.
+// platform measures (the correction computer's input), waits for the torques computed
+// from that measurement, and integrates (1.1) over [t_k, t_k + dt) with them held, using
+// the true motion of step k. Step k's record (motion, true state, measurement, torques:
+// the logger's one sample per step) goes out after the measurement of step k + 1, off the
+// closed loop's path, or before the plant waits for anything but the torques, at the end
+// and when the integration fails. It also keeps the pace (cosim.pace) and stays at most
+// kPlantLead steps ahead of the logger. The step runs where its last input lands
+// (dds::StepLoop): usually the torques.
 #include <chrono>
+#include <functional>
 #include <optional>
 
 #include "gyrocosim/dds/endpoints.hpp"
@@ -25,43 +29,70 @@ void run(dds::ServiceContext& context) {
   dds::StepLoop loop(session);  // before the endpoints: outlives them
   dds::Reader<msg::Vehicle> vehicle(session);
   dds::Reader<msg::Torques> torques(session);
-  dds::Writer<msg::Measurement> measurements(session, 2);  // correction, logger
-  dds::Writer<msg::Truth> truth(session, 1);               // logger
+  dds::Writer<msg::Measurement> measurements(session, 1);  // correction
+  dds::Writer<msg::Record> records(session, 1);            // logger
   const dds::Pacer pacer(scenario.cosim.pace, session);
 
   session.start();
   const std::int64_t last = scenario.cosim.steps;
   std::int64_t k = 0;
   std::optional<model::VehicleState> motion;  // of step k, once taken
-  bool published = false;                     // step k's measurement and truth
-  auto try_step = [&]() {
-    if (!published) {
+  std::optional<model::Measurement> measured;  // step k's, once published
+  std::optional<dds::StepRecord> record;       // step k - 1's, not yet sent
+  auto send_record = [&]() {
+    if (!record) return;
+    msg::Record r = dds::to_msg(*record);
+    record.reset();  // first: a failed write is not tried again on the way out
+    records.write(r, k - 1);
+  };
+  auto step = [&]() {
+    if (!measured) {
       if (!motion) {
         std::optional<msg::Vehicle> sample = vehicle.try_take(k);
-        if (!sample) return dds::StepLoop::waiting_for_input();
+        if (!sample) {
+          send_record();
+          return dds::StepLoop::waiting_for_input();
+        }
         motion = dds::from_msg(*sample);
       }
       // At most kPlantLead steps ahead of the logger; then the pace.
       if (session.logger_step() < k - dds::kPlantLead) {
+        send_record();
         return dds::StepLoop::blocked_until(Clock::now() + std::chrono::milliseconds(1));
       }
-      if (const auto due = pacer.due(k); Clock::now() < due) return dds::StepLoop::blocked_until(due);
-      const model::GyroAngles x = plant->state();
-      msg::Measurement m = dds::to_msg(model::measure(x, motion->course));
+      if (const auto due = pacer.due(k); Clock::now() < due) {
+        send_record();
+        return dds::StepLoop::blocked_until(due);
+      }
+      measured = model::measure(plant->state(), motion->course);
+      msg::Measurement m = dds::to_msg(*measured);
       measurements.write(m, k);  // first: it is on the critical path
-      msg::Truth t = dds::to_msg(x);
-      truth.write(t, k);
-      published = true;
+      send_record();
     }
     std::optional<msg::Torques> sample = torques.try_take(k);
     if (!sample) return dds::StepLoop::waiting_for_input();
     const model::Torques held = dds::from_msg(*sample);
-    if (k < last) plant->advance(*motion, held, scenario.cosim.dt);
-    session.step_done(k);
+    record = dds::StepRecord{*motion, plant->state(), *measured, held};
     motion.reset();
-    published = false;
-    ++k;
+    measured.reset();
+    ++k;  // the record is of step k - 1 from here on
+    if (k > last) {
+      send_record();
+    } else {
+      plant->advance(record->vehicle, held, scenario.cosim.dt);
+    }
+    session.step_done(k - 1);
     return dds::StepLoop::stepped();
+  };
+  // Whatever stops the run (a singular state, a bad sample), the logger gets the record
+  // of the last step the plant had its torques for.
+  std::function<dds::StepLoop::Progress()> try_step = [&]() {
+    try {
+      return step();
+    } catch (...) {
+      send_record();
+      throw;
+    }
   };
   loop.watch(vehicle);
   loop.watch(torques);

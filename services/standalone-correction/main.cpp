@@ -168,7 +168,7 @@ class Computer {
       check(torques_->get_publication_matched_status(pm), "publication matched status");
       check(instruments_->get_subscription_matched_status(a), "subscription matched status");
       check(measurements_->get_subscription_matched_status(b), "subscription matched status");
-      if (!ready && pm.current_count >= 2 && a.current_count == 1 && b.current_count == 1) {
+      if (!ready && pm.current_count >= 1 && a.current_count == 1 && b.current_count == 1) {  // the plant reads the torques
         announce(msg::STATE_READY, -1);
         ready = true;
       }
@@ -216,7 +216,7 @@ class Computer {
 
   void announce(msg::State state, std::int64_t step, const std::string& message = {}) {
     msg::Status st;
-    st.protocol_version(1);
+    st.protocol_version(2);  // README: the lockstep protocol
     st.run_id(run_id_);
     st.scenario_hash(s_.hash);
     st.role(msg::ROLE_CORRECTION);

@@ -12,8 +12,8 @@ void run(dds::ServiceContext& context) {
   const config::Scenario& scenario = context.scenario;
   dds::Session& session = context.session;
   const trajectory::Trajectory path(scenario);
-  dds::Writer<msg::Vehicle> vehicle(session, 2);          // plant, logger
-  dds::Writer<msg::Instruments> instruments(session, 2);  // correction, logger
+  dds::Writer<msg::Vehicle> vehicle(session, 1);          // plant
+  dds::Writer<msg::Instruments> instruments(session, 1);  // correction
 
   session.start();
   const std::int64_t last = scenario.cosim.steps;

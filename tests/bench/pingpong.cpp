@@ -8,7 +8,7 @@
 //
 //   gyro-bench-pingpong --role ping|pong|listen --domain N [--samples M] [--warmup W]
 //                       [--profile FILE] [--timeout S] [--wait SCHEME] [--out FILE.json]
-//                       [--listeners K] [--truth]
+//                       [--listeners K] [--record]
 //
 // ping prints the round-trip percentiles and writes them (with its CPU time) to --out.
 // --wait slice (default) is the services' scheme; the others measure alternatives:
@@ -17,8 +17,8 @@
 // roles must use the same scheme only for inline's statistics to be meaningful.
 // To take the co-simulation's extra traffic apart: --listeners K makes ping and pong wait
 // for K passive readers (role listen, which reads every topic like gyro-logger), and
-// --truth makes ping write a second sample per round trip, to the listeners only, as the
-// plant writes the true state after the measurement. All roles get the same options.
+// --record makes ping write a second sample per round trip, to the listeners only, as the
+// plant writes its record of the step after the measurement. All roles get the same options.
 #include <sys/resource.h>
 
 #include <algorithm>
@@ -61,7 +61,7 @@ using Clock = std::chrono::steady_clock;
 
 constexpr const char* kPingTopic = "gyrocosim/bench/ping";  // Measurement, ping -> pong
 constexpr const char* kPongTopic = "gyrocosim/bench/pong";  // Torques, pong -> ping
-constexpr const char* kTruthTopic = "gyrocosim/bench/truth";  // Truth, ping -> listen (--truth)
+constexpr const char* kRecordTopic = "gyrocosim/bench/records";  // Record, ping -> listen (--record)
 
 struct Options {
   std::string role;
@@ -73,7 +73,7 @@ struct Options {
   std::string out;
   std::string wait = "slice";
   int listeners = 0;   // passive readers of every topic (role listen), like the logger
-  bool truth = false;  // ping also writes a Truth sample per round trip, like the plant
+  bool record = false;  // ping also writes a Record sample per round trip, like the plant
 };
 
 long parse_long(const std::string& option, const std::string& text, long lo, long hi) {
@@ -117,8 +117,8 @@ Options parse(int argc, char** argv) {
       o.wait = value();
     } else if (arg == "--listeners") {
       o.listeners = static_cast<int>(parse_long(arg, value(), 0, 8));
-    } else if (arg == "--truth") {
-      o.truth = true;
+    } else if (arg == "--record") {
+      o.record = true;
     } else {
       throw std::invalid_argument("unknown argument " + arg);
     }
@@ -129,7 +129,7 @@ Options parse(int argc, char** argv) {
   if (o.wait != "slice" && o.wait != "spin" && o.wait != "listener" && o.wait != "inline") {
     throw std::invalid_argument("--wait " + o.wait + ": expected slice, spin, listener or inline");
   }
-  if (o.truth && o.wait == "inline") throw std::invalid_argument("--truth needs a --wait other than inline");
+  if (o.record && o.wait == "inline") throw std::invalid_argument("--record needs a --wait other than inline");
   if (o.domain < 0) throw std::invalid_argument("--domain N is required (each benchmark run uses its own domain)");
   return o;
 }
@@ -347,18 +347,18 @@ int listen(const Options& o) {
   Participant participant(o.domain, "gyro-bench-pingpong-listen");
   Reader ping_reader(participant, kPingTopic, fdds::TypeSupport(new gyrocosim::msg::MeasurementPubSubType()), nullptr);
   Reader pong_reader(participant, kPongTopic, fdds::TypeSupport(new gyrocosim::msg::TorquesPubSubType()), nullptr);
-  std::unique_ptr<Reader> truth_reader;
-  if (o.truth) {
-    truth_reader = std::make_unique<Reader>(participant, kTruthTopic,
-                                            fdds::TypeSupport(new gyrocosim::msg::TruthPubSubType()), nullptr);
+  std::unique_ptr<Reader> record_reader;
+  if (o.record) {
+    record_reader = std::make_unique<Reader>(participant, kRecordTopic,
+                                            fdds::TypeSupport(new gyrocosim::msg::RecordPubSubType()), nullptr);
   }
   const auto timeout = std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(o.timeout_s));
   const long total = o.warmup + o.samples;
   for (std::int64_t k = 0; k < total; ++k) {
     if (pong_reader.get()->get_unread_count() == 0) std::this_thread::sleep_for(std::chrono::milliseconds(2));
     take<gyrocosim::msg::Measurement>(ping_reader.get(), nullptr, "slice", k, Clock::now() + timeout, kPingTopic);
-    if (truth_reader) {
-      take<gyrocosim::msg::Truth>(truth_reader->get(), nullptr, "slice", k, Clock::now() + timeout, kTruthTopic);
+    if (record_reader) {
+      take<gyrocosim::msg::Record>(record_reader->get(), nullptr, "slice", k, Clock::now() + timeout, kRecordTopic);
     }
     take<gyrocosim::msg::Torques>(pong_reader.get(), nullptr, "slice", k, Clock::now() + timeout, kPongTopic);
   }
@@ -419,11 +419,11 @@ int run(const Options& o) {
   Reader reader(participant, ping ? kPongTopic : kPingTopic, ping ? pong_type : ping_type,
                 use_listener ? &arrivals : nullptr);
   wait_matched(writer.get(), reader.get(), o.timeout_s, 1 + o.listeners);
-  std::unique_ptr<Writer> truth_writer;
-  if (ping && o.truth) {
-    truth_writer = std::make_unique<Writer>(participant, kTruthTopic,
-                                            fdds::TypeSupport(new gyrocosim::msg::TruthPubSubType()));
-    wait_matched(truth_writer->get(), reader.get(), o.timeout_s, o.listeners);
+  std::unique_ptr<Writer> record_writer;
+  if (ping && o.record) {
+    record_writer = std::make_unique<Writer>(participant, kRecordTopic,
+                                            fdds::TypeSupport(new gyrocosim::msg::RecordPubSubType()));
+    wait_matched(record_writer->get(), reader.get(), o.timeout_s, o.listeners);
   }
 
   // Each side saw its own matches; give the other side's discovery a moment to see them
@@ -446,11 +446,11 @@ int run(const Options& o) {
         gyrocosim::msg::Measurement m = make_ping(k);
         const auto t0 = Clock::now();
         write(writer.get(), &m, kPingTopic, k);
-        if (truth_writer) {
-          gyrocosim::msg::Truth x;
+        if (record_writer) {
+          gyrocosim::msg::Record x;
           x.step(k);
-          x.alpha(m.beta());
-          write(truth_writer->get(), &x, kTruthTopic, k);
+          x.truth_alpha(m.beta());
+          write(record_writer->get(), &x, kRecordTopic, k);
         }
         take<gyrocosim::msg::Torques>(reader.get(), &arrivals, o.wait, k, Clock::now() + timeout, kPongTopic);
         const auto t1 = Clock::now();
@@ -501,7 +501,7 @@ int main(int argc, char** argv) {
     std::cerr << "gyro-bench-pingpong: " << e.what()
               << "\nusage: gyro-bench-pingpong --role ping|pong|listen --domain N [--samples M] [--warmup W]"
                  " [--profile FILE] [--timeout S] [--wait slice|spin|listener|inline] [--out FILE.json]"
-                 " [--listeners K] [--truth]\n";
+                 " [--listeners K] [--record]\n";
     return 2;
   }
   try {

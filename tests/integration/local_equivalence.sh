@@ -17,7 +17,7 @@ import json, sys
 s = json.load(open(sys.argv[1]))
 n = int(sys.argv[2]) + 1
 assert s["mode"] == "distributed" and s["status"] == "completed", s
-assert s["samples_per_topic"] == {t: n for t in ["instruments", "measurements", "torques", "truth", "vehicle"]}, s
+assert s["samples_per_topic"] == {"records": n}, s
 PY
   echo "$name: $n rows identical to gyro-sim"
 done

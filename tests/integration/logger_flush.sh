@@ -1,11 +1,11 @@
 #!/usr/bin/env bash
 # The logger flushes its files whenever it waits. The correction computer, alive, stops
 # answering at step N (the test-only GYROCOSIM_TEST_CORRUPT=torques:N:withhold: it sends
-# no torques from N on), so the loop stops there and the logger catches up and waits for
-# the torques of N; killed then (SIGKILL, before the others notice: lease 2 s), it must
-# have on disk every row it received: vehicle, measurements and truth up to N, torques up
-# to N - 1. Without the flush on idle the tables would end at the last 32-step progress
-# report or 64-row batch. All rows valid and gyro-sim's; the plant names N - 1 as the
+# no torques from N on), so the loop stops there: the plant's last record is that of step
+# N - 1 (sent after its measurement of N), and the logger catches up and waits for the
+# record of N; killed then (SIGKILL, before the others notice: lease 2 s), it must have
+# on disk every row it received: all four tables up to step N - 1. Without the flush on
+# idle the tables would end at the last 32-step progress report or 64-row batch. All rows valid and gyro-sim's; the plant names N - 1 as the
 # last step it completed.
 # (A SIGSTOPped peer is no good here: the logger's sends to it can stall for ~1 s in Fast
 # DDS 2.9.1's shared-memory port lock, if the stop caught that peer holding it, and its
@@ -47,7 +47,6 @@ declare -A last
 for t in vehicle measurements truth torques; do last[$t]=$(($(wc -l < "$out/$t.csv") - 2)); done
 echo "last step on disk: vehicle ${last[vehicle]}, measurements ${last[measurements]}, truth ${last[truth]}," \
      "torques ${last[torques]}"
-[ "${last[vehicle]}" -eq "$n" ] && [ "${last[measurements]}" -eq "$n" ] && [ "${last[truth]}" -eq "$n" ] &&
-  [ "${last[torques]}" -eq $((n - 1)) ] ||
-  fail "the killed logger did not have every row it had received on disk (expected vehicle, measurements," \
-       "truth at step $n and torques at $((n - 1)))"
+[ "${last[vehicle]}" -eq $((n - 1)) ] && [ "${last[measurements]}" -eq $((n - 1)) ] &&
+  [ "${last[truth]}" -eq $((n - 1)) ] && [ "${last[torques]}" -eq $((n - 1)) ] ||
+  fail "the killed logger did not have every row it had received on disk (expected every table at step $((n - 1)))"

@@ -37,7 +37,7 @@ for missing in trajectory plant correction logger; do
 import json, sys
 s = json.load(open(sys.argv[1]))
 assert s["status"] == "failed" and sys.argv[2] in s["error"], s
-assert s["samples_per_topic"]["torques"] == 0, s
+assert s["samples_per_topic"]["records"] == 0, s
 PY
   fi
   [ "$elapsed_ms" -ge 3000 ] && [ "$elapsed_ms" -le 10000 ] ||

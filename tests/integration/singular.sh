@@ -33,9 +33,9 @@ for c in "${cases[@]}"; do
     grep -qF "$expected" "$out/logs/$s.log" || fail "$name: $s does not quote the plant: $(cat "$out/logs/$s.log")"
   done
   check_tables "$out" "$local_dir" --status failed --common-prefix
-  # Nothing the plant had published is lost: the same rows as gyro-sim (the trajectory
-  # runs ahead, so vehicle.csv may hold one step more).
-  for f in truth measurements torques; do
+  # Nothing is lost: the plant's record of the step that failed reached the logger, so
+  # the same rows as gyro-sim, which writes a step's rows before it integrates it.
+  for f in truth measurements torques vehicle; do
     cmp "$out/$f.csv" "$local_dir/$f.csv" || fail "$name: $f.csv differs from gyro-sim's"
   done
   echo "$name: $(grep -m 1 -F "$expected" "$out/logs/plant.log")"

@@ -13,8 +13,8 @@ consecutive from 0; and the file is a prefix of the reference run's file, byte f
 --common-prefix: the reference may also be the shorter one (a reference run that failed
 too): the shorter file must be a prefix of the longer.
 --status S: summary.json exists with that status, its last_step is the last step of every
-table and samples_per_topic equals each table's number of rows (every sample the logger
-received is on disk).
+table and samples_per_topic["records"] equals each table's number of rows (every record
+the logger received is on disk: one record holds a step's row of each table).
 """
 import argparse
 import json
@@ -72,9 +72,9 @@ def main():
             summary = json.load(open(os.path.join(args.run_dir, "summary.json")))
             assert summary["status"] == args.status, f"summary.json: status {summary['status']}, expected {args.status}"
             samples = summary["samples_per_topic"]
-            for name, topic in TABLES.items():
-                assert samples[topic] == rows[name], \
-                    f"{name}: {rows[name]} rows on disk but the logger received {samples[topic]} samples of {topic}"
+            for name in TABLES:
+                assert samples["records"] == rows[name], \
+                    f"{name}: {rows[name]} rows on disk but the logger received {samples['records']} records"
             assert summary["last_step"] == min(rows.values()) - 1, \
                 f"summary.json: last_step {summary['last_step']}, but the tables end at {min(rows.values()) - 1}"
     except (AssertionError, ValueError, OSError, KeyError) as e:

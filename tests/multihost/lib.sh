@@ -151,7 +151,7 @@ import json, sys
 s = json.load(open(sys.argv[1]))
 n = s["steps"] + 1
 assert s["mode"] == "distributed" and s["status"] == "completed", s
-assert s["samples_per_topic"] == {t: n for t in ["instruments", "measurements", "torques", "truth", "vehicle"]}, s
+assert s["samples_per_topic"] == {"records": n}, s
 PY
 }
 

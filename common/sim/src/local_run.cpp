@@ -54,7 +54,7 @@ output::RunSummary run_local(const config::Scenario& scenario, const std::string
     summary.error = e.what();
   }
   tables.close();
-  for (const char* topic : {"truth", "measurements", "torques", "vehicle"}) summary.samples_per_topic[topic] = written;
+  summary.samples_per_topic["records"] = written;  // as the distributed logger counts: one per step
   summary.simulated_s = model::step_time_s(summary.last_step < 0 ? 0 : summary.last_step, dt_ns);
   summary.alpha = alpha.stats();
   summary.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count();

@@ -14,7 +14,7 @@ namespace gyrocosim::dds {
 
 namespace {
 
-const char* const kLabels[] = {"vehicle", "instruments", "measurements", "truth", "torques"};
+const char* const kLabels[] = {"vehicle", "instruments", "measurements", "records", "torques"};
 
 [[noreturn]] void malformed(const std::string& text, const std::string& why) {
   throw std::invalid_argument(std::string(kCorruptVariable) + "=" + text + ": " + why +

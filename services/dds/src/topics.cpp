@@ -28,12 +28,25 @@ msg::Measurement to_msg(const model::Measurement& x) {
   return m;
 }
 
-msg::Truth to_msg(const model::GyroAngles& x) {
-  msg::Truth m;
-  m.alpha(x.alpha);
-  m.beta(x.beta);
-  m.gamma(x.gamma);
-  m.delta(x.delta);
+msg::Record to_msg(const StepRecord& r) {
+  msg::Record m;
+  m.vehicle_lat(r.vehicle.lat);
+  m.vehicle_lon(r.vehicle.lon);
+  m.vehicle_vn(r.vehicle.vn);
+  m.vehicle_ve(r.vehicle.ve);
+  m.vehicle_course(r.vehicle.course);
+  m.vehicle_speed(r.vehicle.speed);
+  m.truth_alpha(r.truth.alpha);
+  m.truth_beta(r.truth.beta);
+  m.truth_gamma(r.truth.gamma);
+  m.truth_delta(r.truth.delta);
+  m.measured_beta(r.measured.beta);
+  m.measured_gamma(r.measured.gamma);
+  m.measured_psi_plus_alpha(r.measured.psi_plus_alpha);
+  m.torque_m_zeta(r.torques.m_zeta);
+  m.torque_m_xstar(r.torques.m_xstar);
+  m.torque_m_z(r.torques.m_z);
+  m.torque_m_y1(r.torques.m_y1);
   return m;
 }
 
@@ -72,13 +85,26 @@ model::Measurement from_msg(const msg::Measurement& m) {
   return x;
 }
 
-model::GyroAngles from_msg(const msg::Truth& m) {
-  model::GyroAngles x;
-  x.alpha = m.alpha();
-  x.beta = m.beta();
-  x.gamma = m.gamma();
-  x.delta = m.delta();
-  return x;
+StepRecord from_msg(const msg::Record& m) {
+  StepRecord r;
+  r.vehicle.lat = m.vehicle_lat();
+  r.vehicle.lon = m.vehicle_lon();
+  r.vehicle.vn = m.vehicle_vn();
+  r.vehicle.ve = m.vehicle_ve();
+  r.vehicle.course = m.vehicle_course();
+  r.vehicle.speed = m.vehicle_speed();
+  r.truth.alpha = m.truth_alpha();
+  r.truth.beta = m.truth_beta();
+  r.truth.gamma = m.truth_gamma();
+  r.truth.delta = m.truth_delta();
+  r.measured.beta = m.measured_beta();
+  r.measured.gamma = m.measured_gamma();
+  r.measured.psi_plus_alpha = m.measured_psi_plus_alpha();
+  r.torques.m_zeta = m.torque_m_zeta();
+  r.torques.m_xstar = m.torque_m_xstar();
+  r.torques.m_z = m.torque_m_z();
+  r.torques.m_y1 = m.torque_m_y1();
+  return r;
 }
 
 model::Torques from_msg(const msg::Torques& m) {
@@ -88,6 +114,31 @@ model::Torques from_msg(const msg::Torques& m) {
   t.m_z = m.m_z();
   t.m_y1 = m.m_y1();
   return t;
+}
+
+void TopicTraits<msg::Record>::set(msg::Record& m, const std::string& field, double v) {
+  using Setter = void (msg::Record::*)(double);
+  static const std::pair<const char*, Setter> setters[] = {
+      {"vehicle_lat", &msg::Record::vehicle_lat},
+      {"vehicle_lon", &msg::Record::vehicle_lon},
+      {"vehicle_vn", &msg::Record::vehicle_vn},
+      {"vehicle_ve", &msg::Record::vehicle_ve},
+      {"vehicle_course", &msg::Record::vehicle_course},
+      {"vehicle_speed", &msg::Record::vehicle_speed},
+      {"truth_alpha", &msg::Record::truth_alpha},
+      {"truth_beta", &msg::Record::truth_beta},
+      {"truth_gamma", &msg::Record::truth_gamma},
+      {"truth_delta", &msg::Record::truth_delta},
+      {"measured_beta", &msg::Record::measured_beta},
+      {"measured_gamma", &msg::Record::measured_gamma},
+      {"measured_psi_plus_alpha", &msg::Record::measured_psi_plus_alpha},
+      {"torque_m_zeta", &msg::Record::torque_m_zeta},
+      {"torque_m_xstar", &msg::Record::torque_m_xstar},
+      {"torque_m_z", &msg::Record::torque_m_z},
+      {"torque_m_y1", &msg::Record::torque_m_y1}};
+  for (const auto& [name, setter] : setters) {
+    if (field == name) (m.*setter)(v);
+  }
 }
 
 const char* role_name(msg::Role role) {

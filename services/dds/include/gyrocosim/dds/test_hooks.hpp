@@ -2,7 +2,7 @@
 // TEST ONLY fault injection, so that the receivers' checks and the exit watchdog can be
 // tested with real processes (tests/integration/bad_samples.sh, exit_watchdog.sh):
 //   GYROCOSIM_TEST_CORRUPT=LABEL:STEP:FIELD=VALUE
-// makes the service that writes topic LABEL (vehicle, instruments, measurements, truth,
+// makes the service that writes topic LABEL (vehicle, instruments, measurements, records,
 // torques) send one wrong sample at step STEP, after its own checks: FIELD is one of the
 // topic's data fields (VALUE nan, inf, -inf or a number), or `step` or `run_id` (VALUE an
 // integer: the header stamped instead). Unset in normal use; a malformed value is an error.

@@ -72,24 +72,6 @@ struct TopicTraits<msg::Measurement> {
 };
 
 template <>
-struct TopicTraits<msg::Truth> {
-  using PubSubType = msg::TruthPubSubType;
-  static constexpr const char* name = "gyrocosim/truth";
-  static constexpr const char* label = "truth";
-  static constexpr msg::Role producer = msg::ROLE_PLANT;
-  static std::array<Field, 4> fields(const msg::Truth& m) {
-    return {{{"alpha", m.alpha()}, {"beta", m.beta()}, {"gamma", m.gamma()}, {"delta", m.delta()}}};
-  }
-  // Test only (GYROCOSIM_TEST_CORRUPT): sets the data field of that name.
-  static void set(msg::Truth& m, const std::string& field, double v) {
-    if (field == "alpha") m.alpha(v);
-    else if (field == "beta") m.beta(v);
-    else if (field == "gamma") m.gamma(v);
-    else if (field == "delta") m.delta(v);
-  }
-};
-
-template <>
 struct TopicTraits<msg::Torques> {
   using PubSubType = msg::TorquesPubSubType;
   static constexpr const char* name = "gyrocosim/torques";
@@ -107,17 +89,54 @@ struct TopicTraits<msg::Torques> {
   }
 };
 
+// Step k of the run directory's tables, as the plant sends it to the logger.
+struct StepRecord {
+  model::VehicleState vehicle;
+  model::GyroAngles truth;
+  model::Measurement measured;
+  model::Torques torques;
+};
+
+template <>
+struct TopicTraits<msg::Record> {
+  using PubSubType = msg::RecordPubSubType;
+  static constexpr const char* name = "gyrocosim/records";
+  static constexpr const char* label = "records";
+  static constexpr msg::Role producer = msg::ROLE_PLANT;
+  static std::array<Field, 17> fields(const msg::Record& m) {
+    return {{{"vehicle_lat", m.vehicle_lat()},
+             {"vehicle_lon", m.vehicle_lon()},
+             {"vehicle_vn", m.vehicle_vn()},
+             {"vehicle_ve", m.vehicle_ve()},
+             {"vehicle_course", m.vehicle_course()},
+             {"vehicle_speed", m.vehicle_speed()},
+             {"truth_alpha", m.truth_alpha()},
+             {"truth_beta", m.truth_beta()},
+             {"truth_gamma", m.truth_gamma()},
+             {"truth_delta", m.truth_delta()},
+             {"measured_beta", m.measured_beta()},
+             {"measured_gamma", m.measured_gamma()},
+             {"measured_psi_plus_alpha", m.measured_psi_plus_alpha()},
+             {"torque_m_zeta", m.torque_m_zeta()},
+             {"torque_m_xstar", m.torque_m_xstar()},
+             {"torque_m_z", m.torque_m_z()},
+             {"torque_m_y1", m.torque_m_y1()}}};
+  }
+  // Test only (GYROCOSIM_TEST_CORRUPT): sets the data field of that name.
+  static void set(msg::Record& m, const std::string& field, double v);
+};
+
 // Model value -> sample (the header fields run_id, step, t_ns are set by Writer::write).
 msg::Vehicle to_msg(const model::VehicleState& v);
 msg::Instruments to_msg(const model::Instruments& i);
 msg::Measurement to_msg(const model::Measurement& m);
-msg::Truth to_msg(const model::GyroAngles& x);
+msg::Record to_msg(const StepRecord& r);
 msg::Torques to_msg(const model::Torques& t);
 
 model::VehicleState from_msg(const msg::Vehicle& m);
 model::Instruments from_msg(const msg::Instruments& m);
 model::Measurement from_msg(const msg::Measurement& m);
-model::GyroAngles from_msg(const msg::Truth& m);
+StepRecord from_msg(const msg::Record& m);
 model::Torques from_msg(const msg::Torques& m);
 
 const char* role_name(msg::Role role);
