@@ -493,6 +493,11 @@ void Session::wait_acknowledged(fdds::DataWriter* writer, const std::string& wha
 void Session::finish(std::int64_t last_step) {
   for (Endpoint* e : endpoints_) e->wait_acknowledged();
   announce(msg::STATE_DONE, last_step);
+  // Every peer holds this DONE before this service may leave: the logger's FINISHED can
+  // come first (it needs only the plant's last record), and a peer that saw this one
+  // leave before it had taken its DONE took it for lost (bench.quick under ctest -j4: the
+  // correction computer, at its own end of run, named the finished plant lost).
+  wait_acknowledged(status_writer_, std::string("topic '") + kStatusTopic + "' (this service's DONE)");
   poll();
   while (!finished_) idle();
 }
