@@ -38,12 +38,13 @@ void run(dds::ServiceContext& context) {
   std::int64_t k = 0;
   std::optional<model::VehicleState> motion;  // of step k, once taken
   std::optional<model::Measurement> measured;  // step k's, once published
-  std::optional<dds::StepRecord> record;       // step k - 1's, not yet sent
+  std::optional<dds::StepRecord> record;       // of step record_step, not yet sent
+  std::int64_t record_step = -1;
   auto send_record = [&]() {
     if (!record) return;
     msg::Record r = dds::to_msg(*record);
     record.reset();  // first: a failed write is not tried again on the way out
-    records.write(r, k - 1);
+    records.write(r, record_step);
   };
   auto step = [&]() {
     if (!measured) {
@@ -73,15 +74,16 @@ void run(dds::ServiceContext& context) {
     if (!sample) return dds::StepLoop::waiting_for_input();
     const model::Torques held = dds::from_msg(*sample);
     record = dds::StepRecord{*motion, plant->state(), *measured, held};
+    record_step = k;
+    if (k < last) {
+      plant->advance(*motion, held, scenario.cosim.dt);
+    } else {
+      send_record();
+    }
+    session.step_done(k);
     motion.reset();
     measured.reset();
-    ++k;  // the record is of step k - 1 from here on
-    if (k > last) {
-      send_record();
-    } else {
-      plant->advance(record->vehicle, held, scenario.cosim.dt);
-    }
-    session.step_done(k - 1);
+    ++k;
     return dds::StepLoop::stepped();
   };
   // Whatever stops the run (a singular state, a bad sample), the logger gets the record

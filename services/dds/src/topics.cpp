@@ -1,5 +1,7 @@
 #include "gyrocosim/dds/topics.hpp"
 
+#include <array>
+
 namespace gyrocosim::dds {
 
 msg::Vehicle to_msg(const model::VehicleState& v) {
@@ -116,28 +118,41 @@ model::Torques from_msg(const msg::Torques& m) {
   return t;
 }
 
+namespace {
+
+// The Record's data fields: name, getter, setter, in the IDL's order.
+struct RecordField {
+  const char* name;
+  double (msg::Record::*get)() const;
+  void (msg::Record::*set)(double);
+};
+
+#define GYROCOSIM_RECORD_FIELD(f) RecordField{#f, &msg::Record::f, &msg::Record::f}
+const std::array<RecordField, 17> kRecordFields = {
+    GYROCOSIM_RECORD_FIELD(vehicle_lat),   GYROCOSIM_RECORD_FIELD(vehicle_lon),
+    GYROCOSIM_RECORD_FIELD(vehicle_vn),    GYROCOSIM_RECORD_FIELD(vehicle_ve),
+    GYROCOSIM_RECORD_FIELD(vehicle_course), GYROCOSIM_RECORD_FIELD(vehicle_speed),
+    GYROCOSIM_RECORD_FIELD(truth_alpha),   GYROCOSIM_RECORD_FIELD(truth_beta),
+    GYROCOSIM_RECORD_FIELD(truth_gamma),   GYROCOSIM_RECORD_FIELD(truth_delta),
+    GYROCOSIM_RECORD_FIELD(measured_beta), GYROCOSIM_RECORD_FIELD(measured_gamma),
+    GYROCOSIM_RECORD_FIELD(measured_psi_plus_alpha),
+    GYROCOSIM_RECORD_FIELD(torque_m_zeta), GYROCOSIM_RECORD_FIELD(torque_m_xstar),
+    GYROCOSIM_RECORD_FIELD(torque_m_z),    GYROCOSIM_RECORD_FIELD(torque_m_y1)};
+#undef GYROCOSIM_RECORD_FIELD
+
+}  // namespace
+
+std::array<Field, 17> TopicTraits<msg::Record>::fields(const msg::Record& m) {
+  std::array<Field, 17> out{};
+  for (std::size_t i = 0; i < kRecordFields.size(); ++i) {
+    out[i] = {kRecordFields[i].name, (m.*kRecordFields[i].get)()};
+  }
+  return out;
+}
+
 void TopicTraits<msg::Record>::set(msg::Record& m, const std::string& field, double v) {
-  using Setter = void (msg::Record::*)(double);
-  static const std::pair<const char*, Setter> setters[] = {
-      {"vehicle_lat", &msg::Record::vehicle_lat},
-      {"vehicle_lon", &msg::Record::vehicle_lon},
-      {"vehicle_vn", &msg::Record::vehicle_vn},
-      {"vehicle_ve", &msg::Record::vehicle_ve},
-      {"vehicle_course", &msg::Record::vehicle_course},
-      {"vehicle_speed", &msg::Record::vehicle_speed},
-      {"truth_alpha", &msg::Record::truth_alpha},
-      {"truth_beta", &msg::Record::truth_beta},
-      {"truth_gamma", &msg::Record::truth_gamma},
-      {"truth_delta", &msg::Record::truth_delta},
-      {"measured_beta", &msg::Record::measured_beta},
-      {"measured_gamma", &msg::Record::measured_gamma},
-      {"measured_psi_plus_alpha", &msg::Record::measured_psi_plus_alpha},
-      {"torque_m_zeta", &msg::Record::torque_m_zeta},
-      {"torque_m_xstar", &msg::Record::torque_m_xstar},
-      {"torque_m_z", &msg::Record::torque_m_z},
-      {"torque_m_y1", &msg::Record::torque_m_y1}};
-  for (const auto& [name, setter] : setters) {
-    if (field == name) (m.*setter)(v);
+  for (const RecordField& f : kRecordFields) {
+    if (field == f.name) (m.*f.set)(v);
   }
 }
 

@@ -103,25 +103,8 @@ struct TopicTraits<msg::Record> {
   static constexpr const char* name = "gyrocosim/records";
   static constexpr const char* label = "records";
   static constexpr msg::Role producer = msg::ROLE_PLANT;
-  static std::array<Field, 17> fields(const msg::Record& m) {
-    return {{{"vehicle_lat", m.vehicle_lat()},
-             {"vehicle_lon", m.vehicle_lon()},
-             {"vehicle_vn", m.vehicle_vn()},
-             {"vehicle_ve", m.vehicle_ve()},
-             {"vehicle_course", m.vehicle_course()},
-             {"vehicle_speed", m.vehicle_speed()},
-             {"truth_alpha", m.truth_alpha()},
-             {"truth_beta", m.truth_beta()},
-             {"truth_gamma", m.truth_gamma()},
-             {"truth_delta", m.truth_delta()},
-             {"measured_beta", m.measured_beta()},
-             {"measured_gamma", m.measured_gamma()},
-             {"measured_psi_plus_alpha", m.measured_psi_plus_alpha()},
-             {"torque_m_zeta", m.torque_m_zeta()},
-             {"torque_m_xstar", m.torque_m_xstar()},
-             {"torque_m_z", m.torque_m_z()},
-             {"torque_m_y1", m.torque_m_y1()}}};
-  }
+  // Its 17 data fields, named as in the IDL (topics.cpp: one table for both functions).
+  static std::array<Field, 17> fields(const msg::Record& m);
   // Test only (GYROCOSIM_TEST_CORRUPT): sets the data field of that name.
   static void set(msg::Record& m, const std::string& field, double v);
 };
