@@ -47,7 +47,7 @@
       </rtps>
     </participant>
 
-    <!-- Data topics (vehicle, instruments, measurements, truth, torques).
+    <!-- Data topics (vehicle, instruments, measurements, torques, records).
          RELIABLE + KEEP_ALL: a closed loop that must lose nothing; a sample is dropped from
          the writer only once every reader acknowledged it. The application's flow control
          keeps at most 576 samples in flight, so 4096 is a wide margin (a writer's unacked

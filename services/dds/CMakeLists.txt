@@ -8,3 +8,6 @@ target_include_directories(gyrocosim_dds PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/incl
 target_compile_options(gyrocosim_dds PRIVATE ${GYROCOSIM_WARNINGS})
 target_link_libraries(gyrocosim_dds PUBLIC gyrocosim_idl gyrocosim::config gyrocosim::model
                       fastrtps fastcdr Threads::Threads)
+# Compiled into each program that links gyrocosim_dds, not into the archive (nothing
+# references it, so the linker would leave it out): see the file.
+target_sources(gyrocosim_dds INTERFACE ${CMAKE_CURRENT_SOURCE_DIR}/link/fastdds_thread_id.cpp)

@@ -53,6 +53,13 @@ target_link_libraries(dds_checks_test PRIVATE gyrocosim_dds GTest::gtest GTest::
 set_target_properties(dds_checks_test PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/tests)
 gtest_discover_tests(dds_checks_test DISCOVERY_TIMEOUT 60 PROPERTIES LABELS unit)
 
+# Fast DDS's WriterProxy::get_thread_id() as every gyrocosim_dds program answers it.
+add_executable(fastdds_thread_id_test fastdds_thread_id_test.cpp)
+target_compile_options(fastdds_thread_id_test PRIVATE ${GYROCOSIM_WARNINGS})
+target_link_libraries(fastdds_thread_id_test PRIVATE gyrocosim_dds GTest::gtest GTest::gtest_main ${CMAKE_DL_LIBS})
+set_target_properties(fastdds_thread_id_test PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/tests)
+gtest_discover_tests(fastdds_thread_id_test DISCOVERY_TIMEOUT 60 PROPERTIES LABELS unit)
+
 # The soak tests live beside (tests/soak/), registered from here.
 add_subdirectory(${CMAKE_SOURCE_DIR}/tests/soak ${CMAKE_BINARY_DIR}/tests/soak)
 
