@@ -2,18 +2,24 @@
 // platform measures (the correction computer's input), waits for the torques computed
 // from that measurement, and integrates (1.1) over [t_k, t_k + dt) with them held, using
 // the true motion of step k. Step k's record (motion, true state, measurement, torques:
-// the logger's one sample per step) goes out after the measurement of step k + 1, off the
-// closed loop's path, or before the plant waits for anything but the torques, at the end
-// and when the integration fails. It also keeps the pace (cosim.pace) and stays at most
-// kPlantLead steps ahead of the logger. The step runs where its last input lands
-// (dds::StepLoop): usually the torques.
+// the logger's input) joins a batch of up to 32 consecutive steps (topic records), which
+// goes out once full, after a measurement (off the closed loop's path), or before the
+// plant waits for anything but the torques, at the end, when the integration fails, and
+// whenever the main thread goes to wait (at least every 50 ms). It also keeps the pace
+// (cosim.pace) and stays at most kPlantLead steps ahead of the logger. The step runs
+// where its last input lands (dds::StepLoop): usually the torques.
 #include <chrono>
+#include <exception>
 #include <functional>
+#include <iostream>
+#include <memory>
+#include <stdexcept>
 #include <optional>
 
 #include "gyrocosim/dds/endpoints.hpp"
 #include "gyrocosim/dds/service.hpp"
 #include "gyrocosim/dds/step_loop.hpp"
+#include "gyrocosim/dds/step_times.hpp"
 #include "gyrocosim/model/gyrosphere.hpp"
 #include "gyrocosim/model/plant.hpp"
 
@@ -30,75 +36,100 @@ void run(dds::ServiceContext& context) {
   dds::Reader<msg::Vehicle> vehicle(session);
   dds::Reader<msg::Torques> torques(session);
   dds::Writer<msg::Measurement> measurements(session, 1);  // correction
-  dds::Writer<msg::Record> records(session, 1);            // logger
+  dds::Writer<msg::RecordBatch> records(session, 1);       // logger
   const dds::Pacer pacer(scenario.cosim.pace, session);
+  const std::unique_ptr<dds::StepTimes> step_times = dds::StepTimes::from_environment();  // bench only
 
   session.start();
   const std::int64_t last = scenario.cosim.steps;
   std::int64_t k = 0;
   std::optional<model::VehicleState> motion;  // of step k, once taken
+  // The motion of step k + 1, taken while the correction computer works on step k (one
+  // take less between the torques and the next measurement); a bad sample of it fails
+  // step k + 1, as if it had been taken then.
+  std::optional<model::VehicleState> motion_ahead;
+  std::exception_ptr motion_ahead_error;
   std::optional<model::Measurement> measured;  // step k's, once published
-  std::optional<dds::StepRecord> record;       // of step record_step, not yet sent
-  std::int64_t record_step = -1;
-  auto send_record = [&]() {
-    if (!record) return;
-    msg::Record r = dds::to_msg(*record);
-    record.reset();  // first: a failed write is not tried again on the way out
-    records.write(r, record_step);
+  // The records of the steps done and not yet sent, from step pending_first on; `sending`
+  // is the batch written last (two, so that neither allocates after the first batches).
+  msg::RecordBatch pending;
+  msg::RecordBatch sending;
+  std::int64_t pending_first = 0;
+  auto keep_record = [&](const dds::StepRecord& r, std::int64_t step) {
+    if (pending.records().empty()) pending_first = step;
+    pending.records().push_back(dds::to_msg(r));
+  };
+  auto send_records = [&]() {
+    if (pending.records().empty()) return;
+    std::swap(pending, sending);
+    pending.records().clear();  // first: a failed write is not tried again on the way out
+    records.write(sending, pending_first);
   };
   auto step = [&]() {
     if (!measured) {
       if (!motion) {
+        if (motion_ahead_error) std::rethrow_exception(motion_ahead_error);
         std::optional<msg::Vehicle> sample = vehicle.try_take(k);
         if (!sample) {
-          send_record();
+          send_records();
           return dds::StepLoop::waiting_for_input();
         }
         motion = dds::from_msg(*sample);
       }
       // At most kPlantLead steps ahead of the logger; then the pace.
       if (session.logger_step() < k - dds::kPlantLead) {
-        send_record();
+        send_records();
         return dds::StepLoop::blocked_until(Clock::now() + std::chrono::milliseconds(1));
       }
       if (const auto due = pacer.due(k); Clock::now() < due) {
-        send_record();
+        send_records();
         return dds::StepLoop::blocked_until(due);
       }
       measured = model::measure(plant->state(), motion->course);
       msg::Measurement m = dds::to_msg(*measured);
       measurements.write(m, k);  // first: it is on the critical path
-      send_record();
+      if (pending.records().size() >= dds::kRecordBatchSteps) send_records();
+      if (k < last) {
+        try {
+          if (std::optional<msg::Vehicle> next = vehicle.try_take(k + 1)) motion_ahead = dds::from_msg(*next);
+        } catch (const std::runtime_error&) {
+          motion_ahead_error = std::current_exception();
+        }
+      }
     }
     std::optional<msg::Torques> sample = torques.try_take(k);
     if (!sample) return dds::StepLoop::waiting_for_input();
     const model::Torques held = dds::from_msg(*sample);
-    record = dds::StepRecord{*motion, plant->state(), *measured, held};
-    record_step = k;
+    keep_record(dds::StepRecord{*motion, plant->state(), *measured, held}, k);
     if (k < last) {
+      if (step_times) step_times->mark();
       plant->advance(*motion, held, scenario.cosim.dt);
     } else {
-      send_record();
+      send_records();
     }
     session.step_done(k);
-    motion.reset();
+    motion = motion_ahead;
+    motion_ahead.reset();
     measured.reset();
     ++k;
     return dds::StepLoop::stepped();
   };
-  // Whatever stops the run (a singular state, a bad sample), the logger gets the record
-  // of the last step the plant had its torques for.
-  std::function<dds::StepLoop::Progress()> try_step = [&]() {
-    try {
-      return step();
-    } catch (...) {
-      send_record();
-      throw;
-    }
-  };
   loop.watch(vehicle);
   loop.watch(torques);
-  loop.run(try_step, [&] { return k > last; });
+  try {
+    loop.run(step, [&] { return k > last; }, send_records);
+  } catch (...) {
+    // Whatever stops the run (a singular state, a bad sample, a peer's failure), the
+    // logger gets the records up to the last step the plant had its torques for. The
+    // loop has stopped: no other thread uses the batch now.
+    try {
+      send_records();
+    } catch (const std::exception& e) {
+      std::cerr << "gyro-plant: could not send the last records: " << e.what() << "\n";
+    }
+    throw;
+  }
+  if (step_times) step_times->close();
   session.finish(last);
 }
 

@@ -216,7 +216,7 @@ class Computer {
 
   void announce(msg::State state, std::int64_t step, const std::string& message = {}) {
     msg::Status st;
-    st.protocol_version(2);  // README: the lockstep protocol
+    st.protocol_version(3);  // README: the lockstep protocol
     st.run_id(run_id_);
     st.scenario_hash(s_.hash);
     st.role(msg::ROLE_CORRECTION);

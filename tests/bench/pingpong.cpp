@@ -17,8 +17,9 @@
 // roles must use the same scheme only for inline's statistics to be meaningful.
 // To take the co-simulation's extra traffic apart: --listeners K makes ping and pong wait
 // for K passive readers (role listen, which reads every topic like gyro-logger), and
-// --record makes ping write a second sample per round trip, to the listeners only, as the
-// plant writes its record of the step after the measurement. All roles get the same options.
+// --record makes ping write a second sample per round trip (a RecordBatch of one step), to
+// the listeners only, as a paced plant sends its record after the measurement. All roles
+// get the same options.
 #include <sys/resource.h>
 
 #include <algorithm>
@@ -61,7 +62,7 @@ using Clock = std::chrono::steady_clock;
 
 constexpr const char* kPingTopic = "gyrocosim/bench/ping";  // Measurement, ping -> pong
 constexpr const char* kPongTopic = "gyrocosim/bench/pong";  // Torques, pong -> ping
-constexpr const char* kRecordTopic = "gyrocosim/bench/records";  // Record, ping -> listen (--record)
+constexpr const char* kRecordTopic = "gyrocosim/bench/records";  // RecordBatch, ping -> listen (--record)
 
 struct Options {
   std::string role;
@@ -73,7 +74,7 @@ struct Options {
   std::string out;
   std::string wait = "slice";
   int listeners = 0;   // passive readers of every topic (role listen), like the logger
-  bool record = false;  // ping also writes a Record sample per round trip, like the plant
+  bool record = false;  // ping also writes a RecordBatch sample per round trip, like the plant
 };
 
 long parse_long(const std::string& option, const std::string& text, long lo, long hi) {
@@ -350,7 +351,7 @@ int listen(const Options& o) {
   std::unique_ptr<Reader> record_reader;
   if (o.record) {
     record_reader = std::make_unique<Reader>(participant, kRecordTopic,
-                                            fdds::TypeSupport(new gyrocosim::msg::RecordPubSubType()), nullptr);
+                                            fdds::TypeSupport(new gyrocosim::msg::RecordBatchPubSubType()), nullptr);
   }
   const auto timeout = std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(o.timeout_s));
   const long total = o.warmup + o.samples;
@@ -358,7 +359,7 @@ int listen(const Options& o) {
     if (pong_reader.get()->get_unread_count() == 0) std::this_thread::sleep_for(std::chrono::milliseconds(2));
     take<gyrocosim::msg::Measurement>(ping_reader.get(), nullptr, "slice", k, Clock::now() + timeout, kPingTopic);
     if (record_reader) {
-      take<gyrocosim::msg::Record>(record_reader->get(), nullptr, "slice", k, Clock::now() + timeout, kRecordTopic);
+      take<gyrocosim::msg::RecordBatch>(record_reader->get(), nullptr, "slice", k, Clock::now() + timeout, kRecordTopic);
     }
     take<gyrocosim::msg::Torques>(pong_reader.get(), nullptr, "slice", k, Clock::now() + timeout, kPongTopic);
   }
@@ -422,7 +423,7 @@ int run(const Options& o) {
   std::unique_ptr<Writer> record_writer;
   if (ping && o.record) {
     record_writer = std::make_unique<Writer>(participant, kRecordTopic,
-                                            fdds::TypeSupport(new gyrocosim::msg::RecordPubSubType()));
+                                            fdds::TypeSupport(new gyrocosim::msg::RecordBatchPubSubType()));
     wait_matched(record_writer->get(), reader.get(), o.timeout_s, o.listeners);
   }
 
@@ -447,9 +448,10 @@ int run(const Options& o) {
         const auto t0 = Clock::now();
         write(writer.get(), &m, kPingTopic, k);
         if (record_writer) {
-          gyrocosim::msg::Record x;
+          gyrocosim::msg::RecordBatch x;  // one step's record, as a paced plant sends it
           x.step(k);
-          x.truth_alpha(m.beta());
+          x.records().resize(1);
+          x.records()[0].truth_alpha(m.beta());
           write(record_writer->get(), &x, kRecordTopic, k);
         }
         take<gyrocosim::msg::Torques>(reader.get(), &arrivals, o.wait, k, Clock::now() + timeout, kPongTopic);

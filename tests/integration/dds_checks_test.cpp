@@ -3,6 +3,8 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdio>
+#include <fstream>
 #include <cstdlib>
 #include <limits>
 #include <optional>
@@ -13,6 +15,7 @@
 #include "gyrocosim/dds/endpoints.hpp"
 #include "gyrocosim/dds/service.hpp"
 #include "gyrocosim/dds/session.hpp"
+#include "gyrocosim/dds/step_times.hpp"
 #include "gyrocosim/dds/test_hooks.hpp"
 
 namespace gd = gyrocosim::dds;
@@ -214,4 +217,43 @@ TEST(TestCorruptionHook, RefusesMalformedValuesNamingTheVariable) {
   EXPECT_NE(corruption_error("torques:3:m_z=big").find("VALUE must be nan, inf, -inf or a number"),
             std::string::npos);
   EXPECT_NE(corruption_error("torques:3:step=1.5").find("the value of step must be an integer"), std::string::npos);
+}
+
+// GYROCOSIM_STEP_TIMES (step_times.hpp): the plant's step clock for the benchmark.
+TEST(StepTimes, UnsetOrEmptyMeansNone) {
+  unsetenv(gd::kStepTimesVariable);
+  EXPECT_EQ(gd::StepTimes::from_environment(), nullptr);
+  setenv(gd::kStepTimesVariable, "", 1);
+  EXPECT_EQ(gd::StepTimes::from_environment(), nullptr);
+  unsetenv(gd::kStepTimesVariable);
+}
+
+TEST(StepTimes, WritesOneRisingTimePerMark) {
+  const std::string path = ::testing::TempDir() + "step_times_test.txt";
+  setenv(gd::kStepTimesVariable, path.c_str(), 1);
+  auto times = gd::StepTimes::from_environment();
+  unsetenv(gd::kStepTimesVariable);
+  ASSERT_NE(times, nullptr);
+  for (int i = 0; i < 3; ++i) times->mark();
+  times->close();
+  EXPECT_THROW(times->mark(), std::logic_error);
+  std::ifstream in(path);
+  std::vector<long long> read;
+  for (long long t = 0; in >> t;) read.push_back(t);
+  ASSERT_EQ(read.size(), 3u);
+  EXPECT_GT(read[0], 0);
+  EXPECT_LE(read[0], read[1]);
+  EXPECT_LE(read[1], read[2]);
+  std::remove(path.c_str());
+}
+
+TEST(StepTimes, NamesTheVariableAndTheFileItCannotCreate) {
+  try {
+    gd::StepTimes times("/nonexistent-dir/steps.txt");
+    FAIL() << "no error";
+  } catch (const std::runtime_error& e) {
+    EXPECT_NE(std::string(e.what()).find("GYROCOSIM_STEP_TIMES=/nonexistent-dir/steps.txt: cannot create the file"),
+              std::string::npos)
+        << e.what();
+  }
 }

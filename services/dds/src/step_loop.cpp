@@ -49,7 +49,8 @@ void StepLoop::Listener::on_data_available(eprosima::fastdds::dds::DataReader* /
   }
 }
 
-void StepLoop::run(const std::function<Progress()>& try_step, const std::function<bool()>& done) {
+void StepLoop::run(const std::function<Progress()>& try_step, const std::function<bool()>& done,
+                   const std::function<void()>& before_wait) {
   std::unique_lock<std::mutex> lock(m_);
   // Destroyed before `lock` (so with m_ held), on return and on throw alike.
   struct Stop {
@@ -69,6 +70,7 @@ void StepLoop::run(const std::function<Progress()>& try_step, const std::functio
     Progress p = run_ready();
     while (arrived_.exchange(false) && !done()) p = run_ready();  // arrivals it could not run
     if (done()) return;
+    if (before_wait) before_wait();
     const auto now = Clock::now();
     // Waiting for an input: its arrival runs the next step in the receive thread; this
     // thread looks after the session once a slice. Blocked: this thread runs the step

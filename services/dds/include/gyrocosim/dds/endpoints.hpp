@@ -41,6 +41,47 @@ void report_discarded(const char* topic, msg::Role producer);
 // The first endpoint deleted marks the way out: arms the exit watchdog (exit.hpp).
 void on_endpoint_deleted() noexcept;
 
+// What Writer and Reader need of a sample's steps. A sample carries one step, except a
+// RecordBatch (the non-template overloads, endpoints.cpp), whose header is its first step.
+template <class Msg>
+std::int64_t steps_in(const Msg& /*sample*/) {
+  return 1;
+}
+std::int64_t steps_in(const msg::RecordBatch& batch);
+// Throws naming the topic, the step and the first field that is not finite.
+template <class Msg>
+void check_data(const Msg& sample, std::int64_t step, bool sending) {
+  const auto fields = TopicTraits<Msg>::fields(sample);
+  check_fields(TopicTraits<Msg>::name, step, fields.data(), fields.size(), sending);
+}
+void check_data(const msg::RecordBatch& batch, std::int64_t step, bool sending);
+// On receipt: check_data, except that a batch whose record i > 0 is bad is cut to its
+// first i records and the error returned (Reader throws it at the next take, as if that
+// record had come alone): the records before it are valid and get recorded.
+template <class Msg>
+std::exception_ptr check_received(const Msg& sample, std::int64_t step) {
+  check_data(sample, step, false);
+  return nullptr;
+}
+std::exception_ptr check_received(msg::RecordBatch& batch, std::int64_t step);
+template <class Msg>
+std::vector<std::string> data_field_names(const Msg& sample) {
+  std::vector<std::string> names;
+  for (const Field& f : TopicTraits<Msg>::fields(sample)) names.emplace_back(f.first);
+  return names;
+}
+std::vector<std::string> data_field_names(const msg::RecordBatch& batch);
+// Test only: sets a data field of the sample's step `index` (0 but in a batch); keeps only
+// the sample's first `count` steps (a batch; never called with a single step).
+template <class Msg>
+void set_data(Msg& sample, std::size_t /*index*/, const std::string& field, double value) {
+  TopicTraits<Msg>::set(sample, field, value);
+}
+void set_data(msg::RecordBatch& batch, std::size_t index, const std::string& field, double value);
+template <class Msg>
+void keep_first_steps(Msg& /*sample*/, std::size_t /*count*/) {}
+void keep_first_steps(msg::RecordBatch& batch, std::size_t count);
+
 template <class Msg>
 class Writer : public Endpoint {
  public:
@@ -64,19 +105,24 @@ class Writer : public Endpoint {
   Writer(const Writer&) = delete;
   Writer& operator=(const Writer&) = delete;
 
-  // Stamps run id, step and time, checks the values are finite, writes; throws on failure.
+  // Stamps run id, step (a batch: its first) and time, checks the values are finite,
+  // writes; throws on failure.
   void write(Msg& sample, std::int64_t step) {
     const SessionConfig& config = session_.config();
     sample.run_id(config.run_id);
     sample.step(step);
     sample.t_ns(step * config.dt_ns);
-    const auto fields = Traits::fields(sample);
-    check_fields(Traits::name, step, fields.data(), fields.size(), true);
-    if (corruption_ && corruption_->withhold && step >= corruption_->step) {
-      if (step == corruption_->step) report_corruption(Traits::name, *corruption_);
-      return;
+    check_data(sample, step, true);
+    const std::int64_t end = step + steps_in(sample);  // one past the sample's last step
+    if (corruption_ && corruption_->step >= step && corruption_->step < end) {
+      report_corruption(Traits::name, *corruption_);
     }
-    if (corruption_ && corruption_->step == step) corrupt(sample);
+    if (corruption_ && corruption_->withhold && end > corruption_->step) {
+      if (step >= corruption_->step) return;
+      keep_first_steps(sample, static_cast<std::size_t>(corruption_->step - step));
+    } else if (corruption_ && corruption_->step >= step && corruption_->step < end) {
+      corrupt(sample, static_cast<std::size_t>(corruption_->step - step));
+    }
     session_.keep_alive();
     if (!writer_->write(&sample)) {
       throw DdsError(std::string("writing step ") + std::to_string(step) + " on topic '" + Traits::name +
@@ -90,22 +136,18 @@ class Writer : public Endpoint {
   }
 
  private:
-  static std::vector<std::string> field_names() {
-    std::vector<std::string> names;
-    for (const Field& f : Traits::fields(Msg())) names.emplace_back(f.first);
-    return names;
-  }
-  // TEST ONLY (GYROCOSIM_TEST_CORRUPT, test_hooks.hpp).
-  void corrupt(Msg& sample) {
+  static std::vector<std::string> field_names() { return data_field_names(Msg()); }
+  // TEST ONLY (GYROCOSIM_TEST_CORRUPT, test_hooks.hpp): the corruption of the sample's
+  // step `index` (a header field: the sample's header).
+  void corrupt(Msg& sample, std::size_t index) {
     const Corruption& c = *corruption_;
     if (c.field == "step") {
       sample.step(static_cast<std::int64_t>(c.header));
     } else if (c.field == "run_id") {
       sample.run_id(c.header);
     } else {
-      Traits::set(sample, c.field, c.value);
+      set_data(sample, index, c.field, c.value);
     }
-    report_corruption(Traits::name, c);
   }
 
   Session& session_;
@@ -148,8 +190,10 @@ class Reader : public Endpoint {
     }
   }
 
-  // Without waiting: the sample of `step` if it has arrived (checked as by take()).
+  // Without waiting: the sample of `step` (a batch: whose first step is `step`) if it has
+  // arrived (checked as by take()).
   std::optional<Msg> try_take(std::int64_t step) {
+    if (deferred_error_) std::rethrow_exception(deferred_error_);
     Msg sample;
     eprosima::fastdds::dds::SampleInfo info;
     for (;;) {
@@ -162,10 +206,10 @@ class Reader : public Endpoint {
         continue;
       }
       check_header(Traits::name, sample.run_id(), sample.step(), sample.t_ns(), session_.config(), step);
-      const auto fields = Traits::fields(sample);
-      check_fields(Traits::name, step, fields.data(), fields.size(), false);
-      ++received_;
-      session_.note_received(Traits::producer, step);
+      deferred_error_ = check_received(sample, step);
+      const std::int64_t steps = steps_in(sample);
+      received_ += steps;
+      session_.note_received(Traits::producer, step + steps - 1);
       return sample;
     }
   }
@@ -175,6 +219,7 @@ class Reader : public Endpoint {
     check(reader_->set_listener(listener, eprosima::fastdds::dds::StatusMask::data_available()),
           std::string("setting the listener of topic '") + Traits::name + "'");
   }
+  // Steps received (a batch counts its steps).
   std::int64_t received() const { return received_; }
   // Samples that arrived and were not taken yet.
   std::uint64_t unread() const { return reader_->get_unread_count(); }
@@ -185,6 +230,7 @@ class Reader : public Endpoint {
   eprosima::fastdds::dds::DataReader* reader_;
   std::int64_t received_ = 0;
   std::int64_t discarded_ = 0;  // samples of a writer that is not a member of the run
+  std::exception_ptr deferred_error_;  // a bad record after the valid ones of a batch
 };
 
 }  // namespace gyrocosim::dds

@@ -52,7 +52,7 @@
 
 namespace gyrocosim::dds {
 
-inline constexpr std::uint32_t kProtocolVersion = 2;
+inline constexpr std::uint32_t kProtocolVersion = 3;
 inline constexpr const char* kStatusTopic = "gyrocosim/status";
 inline constexpr std::int64_t kProgressInterval = 32;
 inline constexpr std::int64_t kPlantLead = 256;

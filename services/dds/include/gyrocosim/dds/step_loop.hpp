@@ -52,7 +52,11 @@ class StepLoop {
 
   // Runs try_step() until done(); rethrows the first error of either thread. On return
   // or throw, no step runs any more (the receive thread's calls become no-ops).
-  void run(const std::function<Progress()>& try_step, const std::function<bool()>& done);
+  // `before_wait`, if given, is called by the main thread (as a step, under the mutex)
+  // each time it goes to wait, i.e. at least once a kWaitSlice while the loop runs or
+  // stalls: the plant sends the records it holds (a stalled loop still reaches the logger).
+  void run(const std::function<Progress()>& try_step, const std::function<bool()>& done,
+           const std::function<void()>& before_wait = {});
 
  private:
   class Listener : public eprosima::fastdds::dds::DataReaderListener {

@@ -97,17 +97,21 @@ struct StepRecord {
   model::Torques torques;
 };
 
+// A step's record has 17 data fields, named as in the IDL (topics.cpp: one table for both).
+std::array<Field, 17> record_fields(const msg::Record& m);
+// Test only (GYROCOSIM_TEST_CORRUPT): sets the record's data field of that name.
+void set_record_field(msg::Record& m, const std::string& field, double v);
+
+// The records of consecutive steps (the IDL's RecordBatch): checked, corrupted (test only)
+// and counted record by record (endpoints.hpp: steps_in, check_data, set_data).
 template <>
-struct TopicTraits<msg::Record> {
-  using PubSubType = msg::RecordPubSubType;
+struct TopicTraits<msg::RecordBatch> {
+  using PubSubType = msg::RecordBatchPubSubType;
   static constexpr const char* name = "gyrocosim/records";
   static constexpr const char* label = "records";
   static constexpr msg::Role producer = msg::ROLE_PLANT;
-  // Its 17 data fields, named as in the IDL (topics.cpp: one table for both functions).
-  static std::array<Field, 17> fields(const msg::Record& m);
-  // Test only (GYROCOSIM_TEST_CORRUPT): sets the data field of that name.
-  static void set(msg::Record& m, const std::string& field, double v);
 };
+inline constexpr std::size_t kRecordBatchSteps = msg::RECORD_BATCH_STEPS;
 
 // Model value -> sample (the header fields run_id, step, t_ns are set by Writer::write).
 msg::Vehicle to_msg(const model::VehicleState& v);
