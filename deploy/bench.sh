@@ -265,6 +265,17 @@ cosim_run() {
   # Generous: start-up plus 5 ms per step (this machine does about 0.3 ms).
   if ! wait_all $((120 + ${cosim_steps:-$steps} / 200)) "${entries[@]}"; then
     stop_pids
+    # Fast DDS 2.9.1's secure discovery now and then leaves two services unmatched past the
+    # peer timeout (tests/security/lib.sh, secure_start): with cosim_startup_retry set,
+    # that one failure sets cosim_retry_wanted for the caller to start the run once more.
+    if [ -n "${cosim_startup_retry:-}" ] &&
+       grep -q "start-up failed after .*seen but not ready (endpoints not matched)" "$dir"/logs/*.log; then
+      echo "bench.sh: NOTE: the services of the $tag run did not all match within the peer timeout" \
+           "(Fast DDS 2.9.1 secure discovery); starting it once more" >&2
+      pids=()
+      cosim_retry_wanted=1
+      return 0
+    fi
     for s in logger plant correction trajectory; do
       echo "--- $s:" >&2
       tail -n 5 "$dir/logs/$s.log" | tr '\r' '\n' | grep -v '^t = ' >&2 || true
@@ -274,7 +285,7 @@ cosim_run() {
   pids=()
 }
 
-cosim_env=()
+cosim_env=() cosim_retry_wanted=""
 echo "bench.sh: [3/5] distributed co-simulation, $steps steps (domain $cosim_domain)"
 cosim_run cosim "$work/cosim/step-times.txt"
 cp "$work/cosim/run/summary.json" "$work/cosim.summary.json"
@@ -357,6 +368,11 @@ other_cosim() {
   cosim_scenario="$work/$tag.yaml" cosim_steps="$n" cosim_env=("$@")
   python3 "$report" scenario "$base_scenario" "$n" "$cosim_scenario"
   cosim_run "$tag" ""
+  if [ -n "$cosim_retry_wanted" ]; then
+    cosim_retry_wanted=""
+    rm -rf "${work:?}/$tag"
+    cosim_startup_retry="" cosim_run "$tag" ""
+  fi
   "$bin/gyro-sim" "$cosim_scenario" --out "$work/$tag.local" > "$work/$tag.local.log" 2>&1 ||
     die "gyro-sim failed on $cosim_scenario"
   for f in truth measurements torques vehicle; do
@@ -371,7 +387,7 @@ echo "bench.sh: [5/5] distributed scaling ${cosim_scaling[*]} steps; $secure_ste
 for n in "${cosim_scaling[@]}"; do other_cosim "cosim-scaling.$n" "$n"; done
 "$here/security/make-certs.sh" "$work/certs" > "$work/certs.log" 2>&1 || { cat "$work/certs.log" >&2; die "make-certs.sh failed"; }
 other_cosim cosim-plain "$secure_steps"
-other_cosim cosim-secure "$secure_steps" GYROCOSIM_PROFILE=secure GYROCOSIM_SECURITY_DIR="$work/certs"
+cosim_startup_retry=1 other_cosim cosim-secure "$secure_steps" GYROCOSIM_PROFILE=secure GYROCOSIM_SECURITY_DIR="$work/certs"
 rm -rf "$work/certs"
 
 cut -d' ' -f1-3 /proc/loadavg > "$work/loadavg-end.txt"
