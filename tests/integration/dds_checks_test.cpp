@@ -4,8 +4,10 @@
 
 #include <cmath>
 #include <cstdio>
-#include <fstream>
 #include <cstdlib>
+#include <exception>
+#include <fstream>
+#include <functional>
 #include <limits>
 #include <optional>
 #include <stdexcept>
@@ -82,6 +84,76 @@ TEST(SampleFields, NamesTheNonFiniteField) {
   }
   const gd::Field good[] = {{"m_zeta", 1.0}, {"m_z", -0.0}};
   EXPECT_NO_THROW(gd::check_fields("gyrocosim/torques", 12, good, 2, false));
+}
+
+// A batch of records (topic gyrocosim/records): its size, each record's fields, and what
+// a reader keeps of a batch with a bad record.
+gyrocosim::msg::RecordBatch batch_of(std::size_t n) {
+  gyrocosim::msg::RecordBatch b;
+  b.records().resize(n);
+  for (std::size_t i = 0; i < n; ++i) b.records()[i].truth_alpha(0.001 * static_cast<double>(i));
+  return b;
+}
+
+std::string error_of(const std::function<void()>& f) {
+  try {
+    f();
+  } catch (const std::runtime_error& e) {
+    return e.what();
+  }
+  return "(no error)";
+}
+
+TEST(RecordBatch, CountsItsStepsAndRefusesAnEmptyOrOversizedBatch) {
+  EXPECT_EQ(gd::steps_in(batch_of(5)), 5);
+  EXPECT_EQ(gd::steps_in(gyrocosim::msg::Torques()), 1);
+  EXPECT_NO_THROW(gd::check_data(batch_of(gd::kRecordBatchSteps), 0, true));
+  EXPECT_NE(error_of([] { gd::check_data(batch_of(0), 64, true); })
+                .find("topic 'gyrocosim/records', step 64: a batch of 0 records (1 to 32 allowed) (refused to publish it)"),
+            std::string::npos);
+  EXPECT_NE(error_of([] { gd::check_data(batch_of(33), 64, false); }).find("a batch of 33 records (1 to 32 allowed) (received)"),
+            std::string::npos);
+}
+
+TEST(RecordBatch, NamesTheStepOfTheBadRecord) {
+  auto b = batch_of(4);
+  b.records()[2].torque_m_z(std::nan(""));
+  EXPECT_NE(error_of([&] { gd::check_data(b, 100, true); })
+                .find("topic 'gyrocosim/records', step 102: field 'torque_m_z' is nan (refused to publish it)"),
+            std::string::npos);
+}
+
+TEST(RecordBatch, AReaderKeepsTheValidRecordsBeforeABadOneAndReportsItNext) {
+  auto b = batch_of(4);
+  b.records()[2].measured_gamma(std::numeric_limits<double>::infinity());
+  std::exception_ptr next = gd::check_received(b, 100);
+  ASSERT_NE(next, nullptr);
+  ASSERT_EQ(b.records().size(), 2u);
+  EXPECT_DOUBLE_EQ(b.records()[1].truth_alpha(), 0.001);
+  EXPECT_NE(error_of([&] { std::rethrow_exception(next); })
+                .find("topic 'gyrocosim/records', step 102: field 'measured_gamma' is inf (received)"),
+            std::string::npos);
+  // A bad first record: nothing to keep, the error at once.
+  auto first_bad = batch_of(3);
+  first_bad.records()[0].vehicle_lat(std::nan(""));
+  EXPECT_NE(error_of([&] { (void)gd::check_received(first_bad, 7); }).find("step 7: field 'vehicle_lat' is nan"),
+            std::string::npos);
+  auto good = batch_of(3);
+  EXPECT_EQ(gd::check_received(good, 7), nullptr);
+  EXPECT_EQ(good.records().size(), 3u);
+}
+
+TEST(RecordBatch, TestHookSetsAFieldOfOneRecordAndCutsTheBatch) {
+  auto b = batch_of(4);
+  gd::set_data(b, 3, "truth_delta", 2.5);
+  EXPECT_DOUBLE_EQ(b.records()[3].truth_delta(), 2.5);
+  EXPECT_DOUBLE_EQ(b.records()[2].truth_delta(), 0.0);
+  gd::keep_first_steps(b, 1);
+  EXPECT_EQ(b.records().size(), 1u);
+  const auto names = gd::data_field_names(gyrocosim::msg::RecordBatch());
+  ASSERT_EQ(names.size(), 17u);
+  EXPECT_EQ(names.front(), "vehicle_lat");
+  EXPECT_EQ(names.back(), "torque_m_y1");
 }
 
 TEST(ScenarioHash, IsFnv1a64) {
