@@ -18,7 +18,7 @@ void run(dds::ServiceContext& context) {
   dds::Session& session = context.session;
   auto law = laws::make_law(scenario);
   dds::StepLoop loop(session);  // before the endpoints: outlives them
-  dds::Reader<msg::Instruments> instruments(session);
+  dds::BatchReader<msg::InstrumentsBatch> instruments(session);
   dds::Reader<msg::Measurement> measurements(session);
   dds::Writer<msg::Torques> torques(session, 1);  // plant
 

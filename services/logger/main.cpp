@@ -110,7 +110,7 @@ void run(dds::ServiceContext& context) {
   std::filesystem::create_directories(dir);
   if (::access(dir.c_str(), W_OK) != 0) throw std::runtime_error(dir + ": the output directory is not writable");
   const DirectoryLock lock(dir);
-  dds::Reader<msg::RecordBatch> records(session);
+  dds::BatchReader<msg::RecordBatch> records(session);
 
   const std::int64_t last = scenario.cosim.steps;
   const std::int64_t dt_ns = scenario.cosim.dt_ns;
@@ -127,20 +127,13 @@ void run(dds::ServiceContext& context) {
   };
 
   std::optional<output::RunTables> tables;  // created once this logger is part of the run
-  msg::RecordBatch batch;        // the batch being written: steps batch.step() on
-  std::size_t batch_next = 0;    // its next record to write
-  auto have_record = [&] { return batch_next < batch.records().size(); };
   // The rows of step k from its record. Waits for it (`wait`) or returns false if it has
-  // not arrived. A new batch must start at step k (Reader checks it).
+  // not arrived.
   auto record_step = [&](std::int64_t k, bool wait) -> bool {
-    if (!have_record()) {
-      std::optional<msg::RecordBatch> sample = wait ? std::optional(records.take(k)) : records.try_take(k);
-      if (!sample) return false;
-      batch = std::move(*sample);
-      batch_next = 0;
-    }
+    std::optional<msg::Record> sample = wait ? std::optional(records.take(k)) : records.try_take(k);
+    if (!sample) return false;
     const double t = model::step_time_s(k, dt_ns);
-    const dds::StepRecord r = dds::from_msg(batch.records()[batch_next++]);
+    const dds::StepRecord r = dds::from_msg(*sample);
     tables->vehicle(k, t, r.vehicle);
     tables->measurement(k, t, r.measured);
     tables->truth(k, t, r.truth);
@@ -185,7 +178,7 @@ void run(dds::ServiceContext& context) {
       // Off the critical path, the logger need not wake up for every sample: when this
       // step's record is not there yet, let a few steps accumulate, leaving the CPU to
       // the loop. The flow control bounds how many.
-      if (!have_record() && records.unread() == 0) {
+      if (!records.at_hand() && records.unread() == 0) {
         session.poll();
         std::this_thread::sleep_for(kBatchWait);
       }

@@ -33,10 +33,10 @@ void run(dds::ServiceContext& context) {
   const config::GyrosphereConfig& gyro = scenario.gyrosphere;
   auto plant = model::make_plant(gyro.model, gyro.params, scenario.earth, gyro.initial, gyro.solver);
   dds::StepLoop loop(session);  // before the endpoints: outlives them
-  dds::Reader<msg::Vehicle> vehicle(session);
+  dds::BatchReader<msg::VehicleBatch> vehicle(session);
   dds::Reader<msg::Torques> torques(session);
   dds::Writer<msg::Measurement> measurements(session, 1);  // correction
-  dds::Writer<msg::RecordBatch> records(session, 1);       // logger
+  dds::BatchWriter<msg::RecordBatch> records(session, 1);  // logger
   const dds::Pacer pacer(scenario.cosim.pace, session);
   const std::unique_ptr<dds::StepTimes> step_times = dds::StepTimes::from_environment();  // bench only
 
@@ -50,21 +50,7 @@ void run(dds::ServiceContext& context) {
   std::optional<model::VehicleState> motion_ahead;
   std::exception_ptr motion_ahead_error;
   std::optional<model::Measurement> measured;  // step k's, once published
-  // The records of the steps done and not yet sent, from step pending_first on; `sending`
-  // is the batch written last (two, so that neither allocates after the first batches).
-  msg::RecordBatch pending;
-  msg::RecordBatch sending;
-  std::int64_t pending_first = 0;
-  auto keep_record = [&](const dds::StepRecord& r, std::int64_t step) {
-    if (pending.records().empty()) pending_first = step;
-    pending.records().push_back(dds::to_msg(r));
-  };
-  auto send_records = [&]() {
-    if (pending.records().empty()) return;
-    std::swap(pending, sending);
-    pending.records().clear();  // first: a failed write is not tried again on the way out
-    records.write(sending, pending_first);
-  };
+  auto send_records = [&]() { records.send(); };
   auto step = [&]() {
     if (!measured) {
       if (!motion) {
@@ -88,7 +74,7 @@ void run(dds::ServiceContext& context) {
       measured = model::measure(plant->state(), motion->course);
       msg::Measurement m = dds::to_msg(*measured);
       measurements.write(m, k);  // first: it is on the critical path
-      if (pending.records().size() >= dds::kRecordBatchSteps) send_records();
+      if (records.full()) send_records();
       if (k < last) {
         try {
           if (std::optional<msg::Vehicle> next = vehicle.try_take(k + 1)) motion_ahead = dds::from_msg(*next);
@@ -100,7 +86,7 @@ void run(dds::ServiceContext& context) {
     std::optional<msg::Torques> sample = torques.try_take(k);
     if (!sample) return dds::StepLoop::waiting_for_input();
     const model::Torques held = dds::from_msg(*sample);
-    keep_record(dds::StepRecord{*motion, plant->state(), *measured, held}, k);
+    records.add(dds::to_msg(dds::StepRecord{*motion, plant->state(), *measured, held}), k);
     if (k < last) {
       if (step_times) step_times->mark();
       plant->advance(*motion, held, scenario.cosim.dt);

@@ -8,6 +8,7 @@
 #include <chrono>
 #include <cmath>
 #include <csignal>
+#include <cstddef>
 #include <cstdint>
 #include <fstream>
 #include <iostream>
@@ -145,7 +146,7 @@ class Computer {
     fdds::DataReaderQos dr;
     check(sub_->get_datareader_qos_from_profile("gyrocosim_data_reader", dr), "profile gyrocosim_data_reader");
     torques_ = created(pub_->create_datawriter(topic<msg::TorquesPubSubType>("gyrocosim/torques"), dw), "torques writer");
-    instruments_ = created(sub_->create_datareader(topic<msg::InstrumentsPubSubType>("gyrocosim/instruments"), dr),
+    instruments_ = created(sub_->create_datareader(topic<msg::InstrumentsBatchPubSubType>("gyrocosim/instruments"), dr),
                            "instruments reader");
     measurements_ = created(sub_->create_datareader(topic<msg::MeasurementPubSubType>("gyrocosim/measurements"), dr),
                             "measurements reader");
@@ -175,8 +176,15 @@ class Computer {
       if (Clock::now() > deadline) throw std::runtime_error("start-up: peers missing after the peer timeout");
       status_r_->wait_for_unread_message(Duration_t(0, 20000000));
     }
+    msg::InstrumentsBatch batch;  // the instruments of steps batch.step() on (1 to 32 of them)
+    std::size_t next = 0;         // batch's element of step k
     for (std::int64_t k = 0; k <= s_.steps; ++k) {
-      const msg::Instruments ins = take<msg::Instruments>(instruments_, "gyrocosim/instruments", k);
+      if (next == batch.readings().size()) {
+        batch = take<msg::InstrumentsBatch>(instruments_, "gyrocosim/instruments", k);  // starts at step k
+        next = 0;
+        if (batch.readings().empty()) throw std::runtime_error("gyrocosim/instruments: an empty batch at step " + std::to_string(k));
+      }
+      const msg::Instruments ins = batch.readings()[next++];
       const msg::Measurement m = take<msg::Measurement>(measurements_, "gyrocosim/measurements", k);
       msg::Torques t = law(s_, m, ins.speed(), ins.lat());
       for (double x : {t.m_zeta(), t.m_xstar(), t.m_z(), t.m_y1()}) {

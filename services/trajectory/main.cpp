@@ -1,6 +1,7 @@
-// gyro-trajectory: the vehicle's true motion and what its instruments report, one sample
-// of each per step. It needs no input, so it runs ahead of the loop, at most
-// kTrajectoryLead steps ahead of the logger, and so is never on the critical path.
+// gyro-trajectory: the vehicle's true motion and what its instruments report, for every
+// step, in batches of up to 32 steps (topics vehicle and instruments). It needs no input,
+// so it runs ahead of the loop, at most kTrajectoryLead steps ahead of the logger, and so
+// is never on the critical path.
 #include "gyrocosim/dds/endpoints.hpp"
 #include "gyrocosim/dds/service.hpp"
 #include "gyrocosim/trajectory/trajectory.hpp"
@@ -12,19 +13,27 @@ void run(dds::ServiceContext& context) {
   const config::Scenario& scenario = context.scenario;
   dds::Session& session = context.session;
   const trajectory::Trajectory path(scenario);
-  dds::Writer<msg::Vehicle> vehicle(session, 1);          // plant
-  dds::Writer<msg::Instruments> instruments(session, 1);  // correction
+  dds::BatchWriter<msg::VehicleBatch> vehicle(session, 1);          // plant
+  dds::BatchWriter<msg::InstrumentsBatch> instruments(session, 1);  // correction
+  // Both batches go out when full, at the end, and before this service waits: the steps
+  // it holds may be the ones the loop needs next.
+  auto send = [&](std::int64_t through) {
+    vehicle.send();
+    instruments.send();
+    session.step_done(through);
+  };
 
   session.start();
   const std::int64_t last = scenario.cosim.steps;
   for (std::int64_t k = 0; k <= last; ++k) {
-    session.wait_for_logger(k - dds::kTrajectoryLead);
+    if (session.logger_step() < k - dds::kTrajectoryLead) {
+      if (!vehicle.empty()) send(k - 1);
+      session.wait_for_logger(k - dds::kTrajectoryLead);
+    }
     const model::VehicleState truth = path.at(k);
-    msg::Vehicle v = dds::to_msg(truth);
-    vehicle.write(v, k);
-    msg::Instruments i = dds::to_msg(trajectory::instruments(truth, scenario.vehicle.instruments));
-    instruments.write(i, k);
-    session.step_done(k);
+    vehicle.add(dds::to_msg(truth), k);
+    instruments.add(dds::to_msg(trajectory::instruments(truth, scenario.vehicle.instruments)), k);
+    if (vehicle.full() || k == last) send(k);
   }
   session.finish(last);
 }

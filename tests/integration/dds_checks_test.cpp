@@ -86,8 +86,9 @@ TEST(SampleFields, NamesTheNonFiniteField) {
   EXPECT_NO_THROW(gd::check_fields("gyrocosim/torques", 12, good, 2, false));
 }
 
-// A batch of records (topic gyrocosim/records): its size, each record's fields, and what
-// a reader keeps of a batch with a bad record.
+// A batch (here of records, topic gyrocosim/records; the trajectory's batches go through
+// the same templates): its size, each element's fields, and what a reader keeps of a batch
+// with a bad element.
 gyrocosim::msg::RecordBatch batch_of(std::size_t n) {
   gyrocosim::msg::RecordBatch b;
   b.records().resize(n);
@@ -107,11 +108,11 @@ std::string error_of(const std::function<void()>& f) {
 TEST(RecordBatch, CountsItsStepsAndRefusesAnEmptyOrOversizedBatch) {
   EXPECT_EQ(gd::steps_in(batch_of(5)), 5);
   EXPECT_EQ(gd::steps_in(gyrocosim::msg::Torques()), 1);
-  EXPECT_NO_THROW(gd::check_data(batch_of(gd::kRecordBatchSteps), 0, true));
+  EXPECT_NO_THROW(gd::check_data(batch_of(gd::kBatchSteps), 0, true));
   EXPECT_NE(error_of([] { gd::check_data(batch_of(0), 64, true); })
-                .find("topic 'gyrocosim/records', step 64: a batch of 0 records (1 to 32 allowed) (refused to publish it)"),
+                .find("topic 'gyrocosim/records', step 64: a batch of 0 steps (1 to 32 allowed) (refused to publish it)"),
             std::string::npos);
-  EXPECT_NE(error_of([] { gd::check_data(batch_of(33), 64, false); }).find("a batch of 33 records (1 to 32 allowed) (received)"),
+  EXPECT_NE(error_of([] { gd::check_data(batch_of(33), 64, false); }).find("a batch of 33 steps (1 to 32 allowed) (received)"),
             std::string::npos);
 }
 
@@ -150,10 +151,16 @@ TEST(RecordBatch, TestHookSetsAFieldOfOneRecordAndCutsTheBatch) {
   EXPECT_DOUBLE_EQ(b.records()[2].truth_delta(), 0.0);
   gd::keep_first_steps(b, 1);
   EXPECT_EQ(b.records().size(), 1u);
-  const auto names = gd::data_field_names(gyrocosim::msg::RecordBatch());
+  const auto names = gd::data_field_names<gyrocosim::msg::RecordBatch>();
   ASSERT_EQ(names.size(), 17u);
   EXPECT_EQ(names.front(), "vehicle_lat");
   EXPECT_EQ(names.back(), "torque_m_y1");
+  // The trajectory's batches: the hook names their elements' fields, as for a single step.
+  EXPECT_EQ(gd::data_field_names<gyrocosim::msg::VehicleBatch>(),
+            (std::vector<std::string>{"lat", "lon", "vn", "ve", "course", "speed"}));
+  EXPECT_EQ(gd::data_field_names<gyrocosim::msg::InstrumentsBatch>(), (std::vector<std::string>{"speed", "lat"}));
+  EXPECT_EQ(gd::data_field_names<gyrocosim::msg::Torques>(),
+            (std::vector<std::string>{"m_zeta", "m_xstar", "m_z", "m_y1"}));
 }
 
 TEST(ScenarioHash, IsFnv1a64) {

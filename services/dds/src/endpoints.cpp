@@ -96,56 +96,12 @@ void check_header(const char* topic, std::uint64_t run_id, std::int64_t step, st
   }
 }
 
-std::int64_t steps_in(const msg::RecordBatch& batch) { return static_cast<std::int64_t>(batch.records().size()); }
-
-namespace {
-void check_batch_size(const msg::RecordBatch& batch, std::int64_t step, bool sending) {
-  if (batch.records().empty() || batch.records().size() > kRecordBatchSteps) {
-    std::ostringstream text;
-    text << "topic '" << TopicTraits<msg::RecordBatch>::name << "', step " << step << ": a batch of "
-         << batch.records().size() << " records (1 to " << kRecordBatchSteps << " allowed)"
-         << (sending ? " (refused to publish it)" : " (received)");
-    throw std::runtime_error(text.str());
-  }
-}
-void check_record(const msg::RecordBatch& batch, std::size_t i, std::int64_t step, bool sending) {
-  const auto fields = record_fields(batch.records()[i]);
-  check_fields(TopicTraits<msg::RecordBatch>::name, step + static_cast<std::int64_t>(i), fields.data(),
-               fields.size(), sending);
-}
-}  // namespace
-
-void check_data(const msg::RecordBatch& batch, std::int64_t step, bool sending) {
-  check_batch_size(batch, step, sending);
-  for (std::size_t i = 0; i < batch.records().size(); ++i) check_record(batch, i, step, sending);
-}
-
-std::exception_ptr check_received(msg::RecordBatch& batch, std::int64_t step) {
-  check_batch_size(batch, step, false);
-  for (std::size_t i = 0; i < batch.records().size(); ++i) {
-    try {
-      check_record(batch, i, step, false);
-    } catch (const std::runtime_error&) {
-      if (i == 0) throw;
-      batch.records().resize(i);
-      return std::current_exception();
-    }
-  }
-  return nullptr;
-}
-
-std::vector<std::string> data_field_names(const msg::RecordBatch& /*batch*/) {
-  std::vector<std::string> names;
-  for (const Field& f : record_fields(msg::Record())) names.emplace_back(f.first);
-  return names;
-}
-
-void set_data(msg::RecordBatch& batch, std::size_t index, const std::string& field, double value) {
-  set_record_field(batch.records().at(index), field, value);
-}
-
-void keep_first_steps(msg::RecordBatch& batch, std::size_t count) {
-  if (count < batch.records().size()) batch.records().resize(count);
+void check_batch_size(const char* topic, std::size_t count, std::int64_t step, bool sending) {
+  if (count >= 1 && count <= kBatchSteps) return;
+  std::ostringstream text;
+  text << "topic '" << topic << "', step " << step << ": a batch of " << count << " steps (1 to " << kBatchSteps
+       << " allowed)" << (sending ? " (refused to publish it)" : " (received)");
+  throw std::runtime_error(text.str());
 }
 
 void check_fields(const char* topic, std::int64_t step, const Field* fields, std::size_t count, bool sending) {

@@ -142,7 +142,7 @@ const std::array<RecordField, 17> kRecordFields = {
 
 }  // namespace
 
-std::array<Field, 17> record_fields(const msg::Record& m) {
+std::array<Field, 17> BatchTraits<msg::RecordBatch>::fields(const msg::Record& m) {
   std::array<Field, 17> out{};
   for (std::size_t i = 0; i < kRecordFields.size(); ++i) {
     out[i] = {kRecordFields[i].name, (m.*kRecordFields[i].get)()};
@@ -150,7 +150,7 @@ std::array<Field, 17> record_fields(const msg::Record& m) {
   return out;
 }
 
-void set_record_field(msg::Record& m, const std::string& field, double v) {
+void BatchTraits<msg::RecordBatch>::set(msg::Record& m, const std::string& field, double v) {
   for (const RecordField& f : kRecordFields) {
     if (field == f.name) (m.*f.set)(v);
   }

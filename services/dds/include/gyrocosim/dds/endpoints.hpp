@@ -7,7 +7,9 @@
 #include <cstdint>
 #include <exception>
 #include <optional>
+#include <stdexcept>
 #include <string>
+#include <type_traits>
 #include <vector>
 
 #include <fastdds/dds/publisher/DataWriter.hpp>
@@ -41,46 +43,90 @@ void report_discarded(const char* topic, msg::Role producer);
 // The first endpoint deleted marks the way out: arms the exit watchdog (exit.hpp).
 void on_endpoint_deleted() noexcept;
 
-// What Writer and Reader need of a sample's steps. A sample carries one step, except a
-// RecordBatch (the non-template overloads, endpoints.cpp), whose header is its first step.
+// What Writer and Reader need of a sample's steps. A sample carries one step, or, for a
+// batched topic (BatchTraits), the elements of consecutive steps from its header's step.
+template <class Msg, class = void>
+struct is_batch : std::false_type {};
 template <class Msg>
-std::int64_t steps_in(const Msg& /*sample*/) {
-  return 1;
+struct is_batch<Msg, std::void_t<typename BatchTraits<Msg>::Element>> : std::true_type {};
+
+// Throws unless 1 <= count <= kBatchSteps, naming the topic and the step.
+void check_batch_size(const char* topic, std::size_t count, std::int64_t step, bool sending);
+
+template <class Msg>
+std::int64_t steps_in(const Msg& sample) {
+  if constexpr (is_batch<Msg>::value) {
+    return static_cast<std::int64_t>(BatchTraits<Msg>::elements(sample).size());
+  } else {
+    return 1;
+  }
 }
-std::int64_t steps_in(const msg::RecordBatch& batch);
-// Throws naming the topic, the step and the first field that is not finite.
+// Throws naming the topic, the step and the first field that is not finite (a batch: of
+// element i, step + i).
 template <class Msg>
 void check_data(const Msg& sample, std::int64_t step, bool sending) {
-  const auto fields = TopicTraits<Msg>::fields(sample);
-  check_fields(TopicTraits<Msg>::name, step, fields.data(), fields.size(), sending);
+  if constexpr (is_batch<Msg>::value) {
+    const auto& elements = BatchTraits<Msg>::elements(sample);
+    check_batch_size(TopicTraits<Msg>::name, elements.size(), step, sending);
+    for (std::size_t i = 0; i < elements.size(); ++i) {
+      const auto fields = BatchTraits<Msg>::fields(elements[i]);
+      check_fields(TopicTraits<Msg>::name, step + static_cast<std::int64_t>(i), fields.data(), fields.size(), sending);
+    }
+  } else {
+    const auto fields = TopicTraits<Msg>::fields(sample);
+    check_fields(TopicTraits<Msg>::name, step, fields.data(), fields.size(), sending);
+  }
 }
-void check_data(const msg::RecordBatch& batch, std::int64_t step, bool sending);
-// On receipt: check_data, except that a batch whose record i > 0 is bad is cut to its
-// first i records and the error returned (Reader throws it at the next take, as if that
-// record had come alone): the records before it are valid and get recorded.
+// On receipt: check_data, except that a batch whose element i > 0 is bad is cut to its
+// first i elements and the error returned (Reader throws it at the next take, as if that
+// element had come alone): the elements before it are valid and get used.
 template <class Msg>
-std::exception_ptr check_received(const Msg& sample, std::int64_t step) {
-  check_data(sample, step, false);
+std::exception_ptr check_received(Msg& sample, std::int64_t step) {
+  if constexpr (is_batch<Msg>::value) {
+    auto& elements = BatchTraits<Msg>::elements(sample);
+    check_batch_size(TopicTraits<Msg>::name, elements.size(), step, false);
+    for (std::size_t i = 0; i < elements.size(); ++i) {
+      const auto fields = BatchTraits<Msg>::fields(elements[i]);
+      try {
+        check_fields(TopicTraits<Msg>::name, step + static_cast<std::int64_t>(i), fields.data(), fields.size(), false);
+      } catch (const std::runtime_error&) {
+        if (i == 0) throw;
+        elements.resize(i);
+        return std::current_exception();
+      }
+    }
+  } else {
+    check_data(sample, step, false);
+  }
   return nullptr;
 }
-std::exception_ptr check_received(msg::RecordBatch& batch, std::int64_t step);
 template <class Msg>
-std::vector<std::string> data_field_names(const Msg& sample) {
+std::vector<std::string> data_field_names() {
   std::vector<std::string> names;
-  for (const Field& f : TopicTraits<Msg>::fields(sample)) names.emplace_back(f.first);
+  if constexpr (is_batch<Msg>::value) {
+    for (const Field& f : BatchTraits<Msg>::fields(typename BatchTraits<Msg>::Element())) names.emplace_back(f.first);
+  } else {
+    for (const Field& f : TopicTraits<Msg>::fields(Msg())) names.emplace_back(f.first);
+  }
   return names;
 }
-std::vector<std::string> data_field_names(const msg::RecordBatch& batch);
-// Test only: sets a data field of the sample's step `index` (0 but in a batch); keeps only
-// the sample's first `count` steps (a batch; never called with a single step).
+// Test only: sets a data field of the sample's step `index` (0 but in a batch).
 template <class Msg>
-void set_data(Msg& sample, std::size_t /*index*/, const std::string& field, double value) {
-  TopicTraits<Msg>::set(sample, field, value);
+void set_data(Msg& sample, std::size_t index, const std::string& field, double value) {
+  if constexpr (is_batch<Msg>::value) {
+    BatchTraits<Msg>::set(BatchTraits<Msg>::elements(sample).at(index), field, value);
+  } else {
+    TopicTraits<Msg>::set(sample, field, value);
+  }
 }
-void set_data(msg::RecordBatch& batch, std::size_t index, const std::string& field, double value);
+// Test only: keeps the batch's first `count` elements (never called for a single step).
 template <class Msg>
-void keep_first_steps(Msg& /*sample*/, std::size_t /*count*/) {}
-void keep_first_steps(msg::RecordBatch& batch, std::size_t count);
+void keep_first_steps(Msg& sample, std::size_t count) {
+  if constexpr (is_batch<Msg>::value) {
+    auto& elements = BatchTraits<Msg>::elements(sample);
+    if (count < elements.size()) elements.resize(count);
+  }
+}
 
 template <class Msg>
 class Writer : public Endpoint {
@@ -136,7 +182,7 @@ class Writer : public Endpoint {
   }
 
  private:
-  static std::vector<std::string> field_names() { return data_field_names(Msg()); }
+  static std::vector<std::string> field_names() { return data_field_names<Msg>(); }
   // TEST ONLY (GYROCOSIM_TEST_CORRUPT, test_hooks.hpp): the corruption of the sample's
   // step `index` (a header field: the sample's header).
   void corrupt(Msg& sample, std::size_t index) {
@@ -231,6 +277,101 @@ class Reader : public Endpoint {
   std::int64_t received_ = 0;
   std::int64_t discarded_ = 0;  // samples of a writer that is not a member of the run
   std::exception_ptr deferred_error_;  // a bad record after the valid ones of a batch
+};
+
+// A batched topic's reader, one step at a time: the element of step k from the batch at
+// hand, or from the next batch, which must start at step k (Reader checks it).
+template <class Batch>
+class BatchReader {
+ public:
+  using Element = typename BatchTraits<Batch>::Element;
+
+  explicit BatchReader(Session& session) : reader_(session) {}
+
+  // Without waiting: step's element if it is at hand or its batch has arrived.
+  std::optional<Element> try_take(std::int64_t step) {
+    if (!at_hand()) {
+      std::optional<Batch> batch = reader_.try_take(step);
+      if (!batch) return std::nullopt;
+      hold(std::move(*batch));
+    }
+    return next(step);
+  }
+  // Blocks until step's element is there (Reader::take).
+  Element take(std::int64_t step) {
+    if (!at_hand()) hold(reader_.take(step));
+    return next(step);
+  }
+  // Whether the batch at hand still has elements.
+  bool at_hand() const { return next_ < BatchTraits<Batch>::elements(batch_).size(); }
+  // Batches that arrived and were not taken yet.
+  std::uint64_t unread() const { return reader_.unread(); }
+  // Steps received.
+  std::int64_t received() const { return reader_.received(); }
+  void set_arrival_listener(eprosima::fastdds::dds::DataReaderListener* listener) {
+    reader_.set_arrival_listener(listener);
+  }
+
+ private:
+  void hold(Batch batch) {
+    batch_ = std::move(batch);
+    next_ = 0;
+  }
+  Element next(std::int64_t step) {
+    if (step != batch_.step() + static_cast<std::int64_t>(next_)) {
+      throw std::logic_error(std::string("topic '") + TopicTraits<Batch>::name + "': step " + std::to_string(step) +
+                             " asked for, the batch at hand has step " +
+                             std::to_string(batch_.step() + static_cast<std::int64_t>(next_)) + " next");
+    }
+    return BatchTraits<Batch>::elements(batch_)[next_++];
+  }
+
+  Reader<Batch> reader_;
+  Batch batch_;
+  std::size_t next_ = 0;
+};
+
+// A batched topic's writer, one step at a time: add() keeps the element of the next step;
+// send() writes what it keeps as one batch. The caller decides when (full(), before it
+// waits, at the end), since a batch held back can hold up its readers.
+template <class Batch>
+class BatchWriter {
+ public:
+  using Element = typename BatchTraits<Batch>::Element;
+
+  BatchWriter(Session& session, int expected_readers) : writer_(session, expected_readers) {
+    BatchTraits<Batch>::elements(pending_).reserve(kBatchSteps);
+    BatchTraits<Batch>::elements(sending_).reserve(kBatchSteps);
+  }
+
+  // Keeps step's element; steps must be consecutive and the batch not full.
+  void add(const Element& element, std::int64_t step) {
+    auto& elements = BatchTraits<Batch>::elements(pending_);
+    if (elements.empty()) {
+      first_ = step;
+    } else if (step != first_ + static_cast<std::int64_t>(elements.size()) || elements.size() >= kBatchSteps) {
+      throw std::logic_error(std::string("topic '") + TopicTraits<Batch>::name + "': step " + std::to_string(step) +
+                             " added to a batch of " + std::to_string(elements.size()) + " from step " +
+                             std::to_string(first_));
+    }
+    elements.push_back(element);
+  }
+  bool full() const { return BatchTraits<Batch>::elements(pending_).size() >= kBatchSteps; }
+  bool empty() const { return BatchTraits<Batch>::elements(pending_).empty(); }
+  // Writes the batch kept, if any (Writer::write: checked, throws on failure). Two
+  // batches take turns, so that neither allocates once both have been used.
+  void send() {
+    if (empty()) return;
+    std::swap(pending_, sending_);
+    BatchTraits<Batch>::elements(pending_).clear();  // first: a failed write is not tried again
+    writer_.write(sending_, first_);
+  }
+
+ private:
+  Writer<Batch> writer_;
+  Batch pending_;
+  Batch sending_;
+  std::int64_t first_ = 0;
 };
 
 }  // namespace gyrocosim::dds

@@ -1,10 +1,13 @@
 #pragma once
-// The five data topics: their names, who writes them, the fields checked on receipt, and
-// the conversions between the generated IDL classes and the model's value types.
+// The five data topics: their names, who writes them, which are batched, the fields
+// checked on receipt, and the conversions between the generated IDL classes (a batch's
+// elements for the batched ones) and the model's value types.
 #include <array>
+#include <cstddef>
 #include <cstdint>
 #include <string>
 #include <utility>
+#include <vector>
 
 #include "gyrocosim_topics.h"
 #include "gyrocosim_topicsPubSubTypes.h"
@@ -14,15 +17,30 @@ namespace gyrocosim::dds {
 
 using Field = std::pair<const char*, double>;
 
+// TopicTraits<Msg>: a topic's type, name, who writes it; for the types sent alone
+// (measurements, torques) also its data fields and the test hook's setter.
 template <class Msg>
 struct TopicTraits;
+// BatchTraits<Batch>: for the batched topics (the IDL's *Batch types), the element type,
+// the sequence that holds the elements, and the element's data fields and setter.
+template <class Batch>
+struct BatchTraits;
+
+// At most this many steps per batch (the IDL's BATCH_STEPS).
+inline constexpr std::size_t kBatchSteps = msg::BATCH_STEPS;
 
 template <>
-struct TopicTraits<msg::Vehicle> {
-  using PubSubType = msg::VehiclePubSubType;
+struct TopicTraits<msg::VehicleBatch> {
+  using PubSubType = msg::VehicleBatchPubSubType;
   static constexpr const char* name = "gyrocosim/vehicle";
   static constexpr const char* label = "vehicle";
   static constexpr msg::Role producer = msg::ROLE_TRAJECTORY;
+};
+template <>
+struct BatchTraits<msg::VehicleBatch> {
+  using Element = msg::Vehicle;
+  static std::vector<msg::Vehicle>& elements(msg::VehicleBatch& b) { return b.vehicles(); }
+  static const std::vector<msg::Vehicle>& elements(const msg::VehicleBatch& b) { return b.vehicles(); }
   static std::array<Field, 6> fields(const msg::Vehicle& m) {
     return {{{"lat", m.lat()}, {"lon", m.lon()}, {"vn", m.vn()}, {"ve", m.ve()},
              {"course", m.course()}, {"speed", m.speed()}}};
@@ -39,11 +57,17 @@ struct TopicTraits<msg::Vehicle> {
 };
 
 template <>
-struct TopicTraits<msg::Instruments> {
-  using PubSubType = msg::InstrumentsPubSubType;
+struct TopicTraits<msg::InstrumentsBatch> {
+  using PubSubType = msg::InstrumentsBatchPubSubType;
   static constexpr const char* name = "gyrocosim/instruments";
   static constexpr const char* label = "instruments";
   static constexpr msg::Role producer = msg::ROLE_TRAJECTORY;
+};
+template <>
+struct BatchTraits<msg::InstrumentsBatch> {
+  using Element = msg::Instruments;
+  static std::vector<msg::Instruments>& elements(msg::InstrumentsBatch& b) { return b.readings(); }
+  static const std::vector<msg::Instruments>& elements(const msg::InstrumentsBatch& b) { return b.readings(); }
   static std::array<Field, 2> fields(const msg::Instruments& m) {
     return {{{"speed", m.speed()}, {"lat", m.lat()}}};
   }
@@ -97,13 +121,6 @@ struct StepRecord {
   model::Torques torques;
 };
 
-// A step's record has 17 data fields, named as in the IDL (topics.cpp: one table for both).
-std::array<Field, 17> record_fields(const msg::Record& m);
-// Test only (GYROCOSIM_TEST_CORRUPT): sets the record's data field of that name.
-void set_record_field(msg::Record& m, const std::string& field, double v);
-
-// The records of consecutive steps (the IDL's RecordBatch): checked, corrupted (test only)
-// and counted record by record (endpoints.hpp: steps_in, check_data, set_data).
 template <>
 struct TopicTraits<msg::RecordBatch> {
   using PubSubType = msg::RecordBatchPubSubType;
@@ -111,9 +128,18 @@ struct TopicTraits<msg::RecordBatch> {
   static constexpr const char* label = "records";
   static constexpr msg::Role producer = msg::ROLE_PLANT;
 };
-inline constexpr std::size_t kRecordBatchSteps = msg::RECORD_BATCH_STEPS;
+template <>
+struct BatchTraits<msg::RecordBatch> {
+  using Element = msg::Record;
+  static std::vector<msg::Record>& elements(msg::RecordBatch& b) { return b.records(); }
+  static const std::vector<msg::Record>& elements(const msg::RecordBatch& b) { return b.records(); }
+  // Its 17 data fields, named as in the IDL (topics.cpp: one table for both functions).
+  static std::array<Field, 17> fields(const msg::Record& m);
+  // Test only (GYROCOSIM_TEST_CORRUPT): sets the data field of that name.
+  static void set(msg::Record& m, const std::string& field, double v);
+};
 
-// Model value -> sample (the header fields run_id, step, t_ns are set by Writer::write).
+// Model value -> sample or batch element (a header, run_id, step, t_ns, is set by Writer::write).
 msg::Vehicle to_msg(const model::VehicleState& v);
 msg::Instruments to_msg(const model::Instruments& i);
 msg::Measurement to_msg(const model::Measurement& m);
