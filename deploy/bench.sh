@@ -265,11 +265,10 @@ cosim_run() {
   # Generous: start-up plus 5 ms per step (this machine does about 0.3 ms).
   if ! wait_all $((120 + ${cosim_steps:-$steps} / 200)) "${entries[@]}"; then
     stop_pids
-    # Fast DDS 2.9.1's secure discovery now and then leaves two services unmatched past the
-    # peer timeout (tests/security/lib.sh, secure_start): with cosim_startup_retry set,
-    # that one failure sets cosim_retry_wanted for the caller to start the run once more.
-    if [ -n "${cosim_startup_retry:-}" ] &&
-       grep -q "start-up failed after .*seen but not ready (endpoints not matched)" "$dir"/logs/*.log; then
+    # Fast DDS 2.9.1's secure discovery now and then leaves services unmatched or undiscovered
+    # past the peer timeout (tests/security/lib.sh, secure_start): with cosim_startup_retry
+    # set, that one failure sets cosim_retry_wanted for the caller to start the run once more.
+    if [ -n "${cosim_startup_retry:-}" ] && grep -qE "start-up failed after .*(seen but not ready \(endpoints not matched\)|missing service\(s\): .*\(never seen on domain)" "$dir"/logs/*.log; then
       echo "bench.sh: NOTE: the services of the $tag run did not all match within the peer timeout" \
            "(Fast DDS 2.9.1 secure discovery); starting it once more" >&2
       pids=()

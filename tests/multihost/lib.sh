@@ -144,7 +144,7 @@ same_tables() {
   done
 }
 
-# completed DIR: summary.json says the run completed and every topic has one sample per step.
+# completed DIR: summary.json says the run completed and the logger received every step's record.
 completed() {
   python3 - "$1/summary.json" <<'PY' || fail "$1/summary.json: not a complete run"
 import json, sys

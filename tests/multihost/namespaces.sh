@@ -47,13 +47,17 @@ echo "isolation checks: $(for s in "${!CHECKS[@]}"; do printf '%s %s times, ' "$
 same_tables "$WORK/reference" "$out"
 completed "$out"
 
-# The samples crossed the veths: each writing service sent at least one datagram per step.
+# The samples crossed the veths: the plant and the correction computer sent at least one
+# datagram per step (measurements, torques), the trajectory at least one per batch of each
+# of its two topics (32 steps per batch).
 steps="$(python3 -c "import json,sys; print(json.load(open(sys.argv[1]))['steps'])" "$out/summary.json")"
+batches=$(( (steps + 1 + 31) / 32 ))
 for h in "${HOSTS[@]}"; do
   tx="$(ip netns exec "$NS_PREFIX-$h" cat /sys/class/net/eth0/statistics/tx_packets)"
   echo "$h ($SUBNET.${ADDR[$h]}): $tx packets sent"
   case "$h" in
-    trajectory|plant|correction) [ "$tx" -ge "$steps" ] || fail "$h sent $tx packets for $steps steps" ;;
+    plant|correction) [ "$tx" -ge "$steps" ] || fail "$h sent $tx packets for $steps steps" ;;
+    trajectory) [ "$tx" -ge $((2 * batches)) ] || fail "$h sent $tx packets for $batches batches of each topic" ;;
     *) [ "$tx" -ge 1 ] || fail "$h sent nothing" ;;
   esac
 done

@@ -45,20 +45,23 @@ under_way() {
 # SECURE_OUT to the directory of the run that is. Fast DDS 2.9.1's secure discovery now
 # and then leaves two services unmatched past the 30 s peer timeout when CI runs other
 # tests alongside (about once in 30-50 secure start-ups there; not in 30 concurrent ones
-# by hand): the run then fails in start-up, each service naming what it still waited
-# for (before the intruder, in the tests that start it later). That one failure is said
-# and retried once, same run id (its services are gone), in OUT_DIR-retry; a second one,
-# or any other failure, fails the test.
+# by hand), or one participant never discovered by another (its authentication never
+# completed; seen once under ctest -j2): the run then fails in start-up, each service
+# naming what it still waited for or whom it never saw (before the intruder, in the tests
+# that start it later). That one failure is said and retried once, same run id (its
+# services are gone), in OUT_DIR-retry; a second one, or any other failure, fails the test.
+SECURE_STARTUP_FAILURE='start-up failed after .*(seen but not ready \(endpoints not matched\)|missing service\(s\): .*\(never seen on domain)'
+
 secure_start() {
   SECURE_OUT="$1"
   secure_cosim "$SECURE_OUT" "$2"
   under_way "$SECURE_OUT" && return 0
   wait_for 60 "${COSIM_NAMES[@]}"
   tail -n 5 "$SECURE_OUT"/logs/*.log >&2
-  grep -q "start-up failed after .*seen but not ready (endpoints not matched)" "$SECURE_OUT"/logs/*.log ||
+  grep -qE "$SECURE_STARTUP_FAILURE" "$SECURE_OUT"/logs/*.log ||
     fail "the secure run writing $SECURE_OUT stopped before it was under way"
-  echo "NOTE: the secure services did not all match within the peer timeout (Fast DDS 2.9.1 secure" \
-       "discovery, see tests/security/lib.sh); starting the secure run once more" >&2
+  echo "NOTE: the secure services did not all discover and match each other within the peer timeout" \
+       "(Fast DDS 2.9.1 secure discovery, see tests/security/lib.sh); starting the secure run once more" >&2
   SECURE_OUT="$1-retry"
   secure_cosim "$SECURE_OUT" "$2"
   under_way "$SECURE_OUT" && return 0
