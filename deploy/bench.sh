@@ -268,8 +268,9 @@ cosim_run() {
     # Fast DDS 2.9.1's secure discovery now and then leaves services unmatched or undiscovered
     # past the peer timeout (tests/security/lib.sh, secure_start): with cosim_startup_retry
     # set, that one failure sets cosim_retry_wanted for the caller to start the run once more.
-    if [ -n "${cosim_startup_retry:-}" ] && grep -qE "start-up failed after .*(seen but not ready \(endpoints not matched\)|missing service\(s\): .*\(never seen on domain)" "$dir"/logs/*.log; then
-      echo "bench.sh: NOTE: the services of the $tag run did not all match within the peer timeout" \
+    # (deploy/security/startup-failure.ere: the services' messages for it).
+    if [ -n "${cosim_startup_retry:-}" ] && grep -qEf "$here/security/startup-failure.ere" "$dir"/logs/*.log; then
+      echo "bench.sh: NOTE: the services of the $tag run did not all discover and match each other within the peer timeout" \
            "(Fast DDS 2.9.1 secure discovery); starting it once more" >&2
       pids=()
       cosim_retry_wanted=1

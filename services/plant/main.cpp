@@ -50,31 +50,30 @@ void run(dds::ServiceContext& context) {
   std::optional<model::VehicleState> motion_ahead;
   std::exception_ptr motion_ahead_error;
   std::optional<model::Measurement> measured;  // step k's, once published
-  auto send_records = [&]() { records.send(); };
   auto step = [&]() {
     if (!measured) {
       if (!motion) {
         if (motion_ahead_error) std::rethrow_exception(motion_ahead_error);
         std::optional<msg::Vehicle> sample = vehicle.try_take(k);
         if (!sample) {
-          send_records();
+          records.send();
           return dds::StepLoop::waiting_for_input();
         }
         motion = dds::from_msg(*sample);
       }
       // At most kPlantLead steps ahead of the logger; then the pace.
       if (session.logger_step() < k - dds::kPlantLead) {
-        send_records();
+        records.send();
         return dds::StepLoop::blocked_until(Clock::now() + std::chrono::milliseconds(1));
       }
       if (const auto due = pacer.due(k); Clock::now() < due) {
-        send_records();
+        records.send();
         return dds::StepLoop::blocked_until(due);
       }
       measured = model::measure(plant->state(), motion->course);
       msg::Measurement m = dds::to_msg(*measured);
       measurements.write(m, k);  // first: it is on the critical path
-      if (records.full()) send_records();
+      if (records.full()) records.send();
       if (k < last) {
         try {
           if (std::optional<msg::Vehicle> next = vehicle.try_take(k + 1)) motion_ahead = dds::from_msg(*next);
@@ -91,7 +90,7 @@ void run(dds::ServiceContext& context) {
       if (step_times) step_times->mark();
       plant->advance(*motion, held, scenario.cosim.dt);
     } else {
-      send_records();
+      records.send();
     }
     session.step_done(k);
     motion = motion_ahead;
@@ -103,13 +102,13 @@ void run(dds::ServiceContext& context) {
   loop.watch(vehicle);
   loop.watch(torques);
   try {
-    loop.run(step, [&] { return k > last; }, send_records);
+    loop.run(step, [&] { return k > last; }, [&] { records.send(); });
   } catch (...) {
     // Whatever stops the run (a singular state, a bad sample, a peer's failure), the
     // logger gets the records up to the last step the plant had its torques for. The
     // loop has stopped: no other thread uses the batch now.
     try {
-      send_records();
+      records.send();
     } catch (const std::exception& e) {
       std::cerr << "gyro-plant: could not send the last records: " << e.what() << "\n";
     }

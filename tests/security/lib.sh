@@ -50,15 +50,14 @@ under_way() {
 # naming what it still waited for or whom it never saw (before the intruder, in the tests
 # that start it later). That one failure is said and retried once, same run id (its
 # services are gone), in OUT_DIR-retry; a second one, or any other failure, fails the test.
-SECURE_STARTUP_FAILURE='start-up failed after .*(seen but not ready \(endpoints not matched\)|missing service\(s\): .*\(never seen on domain)'
-
+# The services' messages for it: deploy/security/startup-failure.ere (bench.sh retries alike).
 secure_start() {
   SECURE_OUT="$1"
   secure_cosim "$SECURE_OUT" "$2"
   under_way "$SECURE_OUT" && return 0
   wait_for 60 "${COSIM_NAMES[@]}"
   tail -n 5 "$SECURE_OUT"/logs/*.log >&2
-  grep -qE "$SECURE_STARTUP_FAILURE" "$SECURE_OUT"/logs/*.log ||
+  grep -qEf "$REPO/deploy/security/startup-failure.ere" "$SECURE_OUT"/logs/*.log ||
     fail "the secure run writing $SECURE_OUT stopped before it was under way"
   echo "NOTE: the secure services did not all discover and match each other within the peer timeout" \
        "(Fast DDS 2.9.1 secure discovery, see tests/security/lib.sh); starting the secure run once more" >&2

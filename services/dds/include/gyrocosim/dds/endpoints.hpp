@@ -61,17 +61,21 @@ std::int64_t steps_in(const Msg& sample) {
     return 1;
   }
 }
-// Throws naming the topic, the step and the first field that is not finite (a batch: of
-// element i, step + i).
+// Throws naming the topic, the step and the first field of a batch's element i (of step
+// step + i) that is not finite.
+template <class Msg>
+void check_element(const Msg& batch, std::size_t i, std::int64_t step, bool sending) {
+  const auto fields = BatchTraits<Msg>::fields(BatchTraits<Msg>::elements(batch)[i]);
+  check_fields(TopicTraits<Msg>::name, step + static_cast<std::int64_t>(i), fields.data(), fields.size(), sending);
+}
+// Throws naming the topic, the step and the first field that is not finite (a batch: its
+// size too, then each element's).
 template <class Msg>
 void check_data(const Msg& sample, std::int64_t step, bool sending) {
   if constexpr (is_batch<Msg>::value) {
-    const auto& elements = BatchTraits<Msg>::elements(sample);
-    check_batch_size(TopicTraits<Msg>::name, elements.size(), step, sending);
-    for (std::size_t i = 0; i < elements.size(); ++i) {
-      const auto fields = BatchTraits<Msg>::fields(elements[i]);
-      check_fields(TopicTraits<Msg>::name, step + static_cast<std::int64_t>(i), fields.data(), fields.size(), sending);
-    }
+    const std::size_t n = BatchTraits<Msg>::elements(sample).size();
+    check_batch_size(TopicTraits<Msg>::name, n, step, sending);
+    for (std::size_t i = 0; i < n; ++i) check_element(sample, i, step, sending);
   } else {
     const auto fields = TopicTraits<Msg>::fields(sample);
     check_fields(TopicTraits<Msg>::name, step, fields.data(), fields.size(), sending);
@@ -86,9 +90,8 @@ std::exception_ptr check_received(Msg& sample, std::int64_t step) {
     auto& elements = BatchTraits<Msg>::elements(sample);
     check_batch_size(TopicTraits<Msg>::name, elements.size(), step, false);
     for (std::size_t i = 0; i < elements.size(); ++i) {
-      const auto fields = BatchTraits<Msg>::fields(elements[i]);
       try {
-        check_fields(TopicTraits<Msg>::name, step + static_cast<std::int64_t>(i), fields.data(), fields.size(), false);
+        check_element(sample, i, step, false);
       } catch (const std::runtime_error&) {
         if (i == 0) throw;
         elements.resize(i);
@@ -159,15 +162,17 @@ class Writer : public Endpoint {
     sample.step(step);
     sample.t_ns(step * config.dt_ns);
     check_data(sample, step, true);
-    const std::int64_t end = step + steps_in(sample);  // one past the sample's last step
-    if (corruption_ && corruption_->step >= step && corruption_->step < end) {
-      report_corruption(Traits::name, *corruption_);
-    }
-    if (corruption_ && corruption_->withhold && end > corruption_->step) {
-      if (step >= corruption_->step) return;
-      keep_first_steps(sample, static_cast<std::size_t>(corruption_->step - step));
-    } else if (corruption_ && corruption_->step >= step && corruption_->step < end) {
-      corrupt(sample, static_cast<std::size_t>(corruption_->step - step));
+    if (corruption_) {
+      const Corruption& c = *corruption_;
+      const std::int64_t end = step + steps_in(sample);  // one past the sample's last step
+      const bool hit = c.step >= step && c.step < end;    // the sample holds step c.step
+      if (hit) report_corruption(Traits::name, c);
+      if (c.withhold && end > c.step) {
+        if (step >= c.step) return;
+        keep_first_steps(sample, static_cast<std::size_t>(c.step - step));
+      } else if (hit) {
+        corrupt(sample, static_cast<std::size_t>(c.step - step));
+      }
     }
     session_.keep_alive();
     if (!writer_->write(&sample)) {
@@ -276,7 +281,7 @@ class Reader : public Endpoint {
   eprosima::fastdds::dds::DataReader* reader_;
   std::int64_t received_ = 0;
   std::int64_t discarded_ = 0;  // samples of a writer that is not a member of the run
-  std::exception_ptr deferred_error_;  // a bad record after the valid ones of a batch
+  std::exception_ptr deferred_error_;  // a bad element after the valid ones of a batch
 };
 
 // A batched topic's reader, one step at a time: the element of step k from the batch at
