@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # The main job: the distributed co-simulation of one scenario, end to end.
 #   deploy/run.sh [SCENARIO.yaml] [--out DIR] [--domain N]
-# Installs what is missing (setup.sh), builds if needed, starts the four services as
+# Installs what is missing (setup.sh), builds if needed, starts the services (launch/roles.sh) as
 # separate processes through deploy/launch/<service>.sh, shows progress, waits, stops
 # everything if one fails (naming it), removes the run's Fast DDS shared-memory files and
 # prints the summary. Default scenario: deploy/scenarios/default.yaml; output:
@@ -12,7 +12,8 @@ set -euo pipefail
 here="$(cd "$(dirname "${BASH_SOURCE[0]}")" && pwd)"
 repo="$(cd "$here/.." && pwd)"
 source "$here/launch/shm.sh"
-services=(logger plant correction trajectory)
+source "$here/launch/roles.sh"
+services=("${GYROCOSIM_ROLES[@]}")
 
 die() { echo "run.sh: $*" >&2; exit 1; }
 usage() { echo "usage: deploy/run.sh [SCENARIO.yaml] [--out DIR] [--domain N]" >&2; exit 1; }

@@ -18,6 +18,7 @@ LAUNCH="$REPO/deploy/launch"
 export GYROCOSIM_BIN_DIR="$BIN"
 export GYROCOSIM_PROFILE=local
 source "$LAUNCH/shm.sh"
+source "$LAUNCH/roles.sh"
 
 rm -rf "$WORK"
 mkdir -p "$WORK"
@@ -213,13 +214,13 @@ open(dst, "w").write(text)
 PY
 }
 
-# start_run OUT SCENARIO RUN_ID: the four services of one run on this domain (logs in
-# OUT/logs, the logger's tables in OUT), in the order logger, plant, correction, trajectory.
+# start_run OUT SCENARIO RUN_ID: the services of one run on this domain (logs in
+# OUT/logs, the logger's tables in OUT), in the order of GYROCOSIM_ROLES (roles.sh).
 start_run() {
   local out="$1" scenario="$2" run_id="$3" s extra
   mkdir -p "$out/logs"
   PID=()
-  for s in logger plant correction trajectory; do
+  for s in "${GYROCOSIM_ROLES[@]}"; do
     extra=()
     [ "$s" = logger ] && extra=(--out "$out")
     start "$s" "$out/logs/$s.log" "$scenario" --domain "$DOMAIN" --run-id "$run_id" "${extra[@]}"
