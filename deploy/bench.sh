@@ -28,6 +28,7 @@ set -euo pipefail
 
 here="$(cd "$(dirname "${BASH_SOURCE[0]}")" && pwd)"
 repo="$(cd "$here/.." && pwd)"
+source "$here/launch/roles.sh"
 bench_src="$repo/tests/bench"
 base_scenario="$bench_src/scenarios/voyage-3h.yaml"
 report="$bench_src/bench_report.py"
@@ -67,7 +68,7 @@ ping_domain="$domain" cosim_domain=$((domain + 1))
 "$here/setup.sh"
 
 # --- build -----------------------------------------------------------------------------
-targets=(gyro-sim gyro-trajectory gyro-plant gyro-correction gyro-logger
+targets=(gyro-sim "${GYROCOSIM_ROLES[@]/#/gyro-}"
          gyro-bench-pingpong gyro-bench-rusage gyro-bench-kernels)
 if [ -n "${GYROCOSIM_BIN_DIR:-}" ]; then
   bin="$(cd "$GYROCOSIM_BIN_DIR" && pwd)"
@@ -243,8 +244,9 @@ cosim_run() {
   local dir="$work/$tag" run_id s entries=() plant_pid="" i
   mkdir -p "$dir/logs"
   run_id="$(od -An -N8 -tu8 /dev/urandom | tr -d ' ')"
-  local common=("${cosim_scenario:-$scenario}" --domain "$cosim_domain" --run-id "$run_id")
-  for s in plant logger correction trajectory; do
+  local common=("${cosim_scenario:-$scenario}" --domain "$cosim_domain" --run-id "$run_id") order=(plant)
+  for s in "${GYROCOSIM_ROLES[@]}"; do [ "$s" = plant ] || order+=("$s"); done
+  for s in "${order[@]}"; do
     local extra=()
     [ "$s" = logger ] && extra=(--out "$dir/run")
     run_bg "$dir/logs/$s.log" env GYROCOSIM_STEP_TIMES="$step_file" "${cosim_env[@]}" \
@@ -276,7 +278,7 @@ cosim_run() {
       cosim_retry_wanted=1
       return 0
     fi
-    for s in logger plant correction trajectory; do
+    for s in "${GYROCOSIM_ROLES[@]}"; do
       echo "--- $s:" >&2
       tail -n 5 "$dir/logs/$s.log" | tr '\r' '\n' | grep -v '^t = ' >&2 || true
     done
@@ -289,7 +291,7 @@ cosim_env=() cosim_retry_wanted=""
 echo "bench.sh: [3/5] distributed co-simulation, $steps steps (domain $cosim_domain)"
 cosim_run cosim "$work/cosim/step-times.txt"
 cp "$work/cosim/run/summary.json" "$work/cosim.summary.json"
-for s in trajectory plant correction logger; do cp "$work/cosim/$s.rusage.json" "$work/cosim.$s.rusage.json"; done
+for s in "${GYROCOSIM_ROLES[@]}"; do cp "$work/cosim/$s.rusage.json" "$work/cosim.$s.rusage.json"; done
 python3 -c "import json,sys; s=json.load(open(sys.argv[1])); print(f\"  {s['steps']} steps in {s['wall_s']:.2f} s: {s['steps']/s['wall_s']:.0f} steps/s, real-time factor {s['real_time_factor']:.0f}\")" \
   "$work/cosim.summary.json"
 
@@ -379,7 +381,7 @@ other_cosim() {
     cmp -s "$work/$tag.local/$f.csv" "$work/$tag/run/$f.csv" || die "$tag: $f.csv differs from gyro-sim's"
   done
   cp "$work/$tag/run/summary.json" "$work/$tag.summary.json"
-  for s in trajectory plant correction logger; do cp "$work/$tag/$s.rusage.json" "$work/$tag.$s.rusage.json"; done
+  for s in "${GYROCOSIM_ROLES[@]}"; do cp "$work/$tag/$s.rusage.json" "$work/$tag.$s.rusage.json"; done
   rm -rf "$work/$tag/run"/*.csv "$work/$tag.local"
   cosim_scenario="" cosim_steps="" cosim_env=()
 }
