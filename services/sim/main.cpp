@@ -6,6 +6,7 @@
 #include <string>
 
 #include "gyrocosim/config/error.hpp"
+#include "gyrocosim/config/exit_codes.hpp"
 #include "gyrocosim/config/scenario.hpp"
 #include "gyrocosim/output/run_directory.hpp"
 #include "gyrocosim/sim/local_run.hpp"
@@ -13,7 +14,7 @@
 namespace {
 int usage(const char* why) {
   std::cerr << "gyro-sim: " << why << "\nusage: gyro-sim SCENARIO.yaml --out DIR [--plots]\n";
-  return 2;
+  return gyrocosim::kExitUsage;
 }
 }  // namespace
 
@@ -47,12 +48,12 @@ int main(int argc, char** argv) {
                 scenario.name.c_str(), static_cast<long long>(summary.steps), summary.simulated_s, summary.wall_s,
                 summary.wall_s > 0 ? static_cast<double>(summary.steps) / summary.wall_s : 0.0,
                 summary.alpha.max_abs_alpha_deg, summary.alpha.final_alpha_deg);
-    return 0;
+    return gyrocosim::kExitOk;
   } catch (const gyrocosim::config::ConfigError& e) {
     std::cerr << "gyro-sim: configuration error: " << e.what() << "\n";
-    return 1;
+    return gyrocosim::kExitFailed;
   } catch (const std::exception& e) {
     std::cerr << "gyro-sim: " << e.what() << "\n";
-    return 1;
+    return gyrocosim::kExitFailed;
   }
 }

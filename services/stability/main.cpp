@@ -1,7 +1,7 @@
 // gyro-stability: the sufficient stability conditions of section 2 over the box of section 4.
 //   gyro-stability SCENARIO.yaml [--phi-max DEG] [--vn-max M_S] [--ve-max M_S] [--json] [--png FILE]
-// Exit 0 with the analysis (whether or not the conditions hold), 1 for a bad scenario file
-// or a failed PNG, 2 for bad command-line arguments.
+// Exit codes: config/exit_codes.hpp (0 with the analysis, whether or not the conditions
+// hold; 1 for bad arguments, a bad scenario file or a failed output).
 #include <cerrno>
 #include <cmath>
 #include <cstdio>
@@ -12,6 +12,7 @@
 #include <string>
 
 #include "gyrocosim/config/error.hpp"
+#include "gyrocosim/config/exit_codes.hpp"
 #include "gyrocosim/config/scenario.hpp"
 #include "gyrocosim/stability/box_analysis.hpp"
 #include "gyrocosim/stability/report.hpp"
@@ -120,9 +121,9 @@ int run(const Options& o) {
   std::cout.flush();
   if (!std::cout) {
     std::cerr << "gyro-stability: cannot write the output\n";
-    return 1;
+    return gyrocosim::kExitFailed;
   }
-  return 0;
+  return gyrocosim::kExitOk;
 }
 
 }  // namespace
@@ -134,21 +135,21 @@ int main(int argc, char** argv) {
       const std::string a = argv[i];
       if (a == "-h" || a == "--help") {
         std::cout << kUsage;
-        return 0;
+        return gyrocosim::kExitOk;
       }
     }
     options = parse_args(argc, argv);
   } catch (const UsageError& e) {
     std::cerr << "gyro-stability: usage error: " << e.message << "\n" << kUsage;
-    return 2;
+    return gyrocosim::kExitUsage;
   }
   try {
     return run(options);
   } catch (const gc::ConfigError& e) {
     std::cerr << "gyro-stability: " << e.what() << "\n";
-    return 1;
+    return gyrocosim::kExitFailed;
   } catch (const std::exception& e) {
     std::cerr << "gyro-stability: error: " << e.what() << "\n";
-    return 1;
+    return gyrocosim::kExitFailed;
   }
 }

@@ -60,18 +60,18 @@ case $case_name in
   missing_file)     expect 1 "$tmp/nope.yaml" "cannot open" -- "$tmp/nope.yaml" ;;
   not_yaml)         printf 'name: [unclosed\n' > "$f"
                     expect 1 "$f" -- "$f" ;;
-  no_args)          expect 2 "usage error" "SCENARIO.yaml" -- ;;
+  no_args)          expect 1 "usage error" "SCENARIO.yaml" -- ;;
   unknown_option)   write_scenario "$f"
-                    expect 2 "usage error" "--frobnicate" -- "$f" --frobnicate ;;
+                    expect 1 "usage error" "--frobnicate" -- "$f" --frobnicate ;;
   phi_out_of_range) write_scenario "$f"
-                    expect 2 "usage error" "--phi-max 90" "[0, 90)" -- "$f" --phi-max 90 ;;
+                    expect 1 "usage error" "--phi-max 90" "[0, 90)" -- "$f" --phi-max 90 ;;
   vn_not_a_number)  write_scenario "$f"
-                    expect 2 "usage error" "--vn-max 6o0" -- "$f" --vn-max 6o0 ;;
+                    expect 1 "usage error" "--vn-max 6o0" -- "$f" --vn-max 6o0 ;;
   ve_negative)      write_scenario "$f"
-                    expect 2 "usage error" "--ve-max -1" -- "$f" --ve-max -1 ;;
+                    expect 1 "usage error" "--ve-max -1" -- "$f" --ve-max -1 ;;
   missing_value)    write_scenario "$f"
-                    expect 2 "usage error" "--png: missing value" -- "$f" --png ;;
+                    expect 1 "usage error" "--png: missing value" -- "$f" --png ;;
   two_scenarios)    write_scenario "$f"
-                    expect 2 "usage error" "only one scenario" -- "$f" "$f" ;;
+                    expect 1 "usage error" "only one scenario" -- "$f" "$f" ;;
   *) echo "unknown case $case_name"; exit 1 ;;
 esac

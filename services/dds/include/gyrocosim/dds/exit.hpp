@@ -1,5 +1,6 @@
 #pragma once
-// How a service exits: its exit codes, and the watchdog that bounds its way out.
+// How a service exits: its exit codes (gyrocosim::kExit*, one table for every program in
+// config/exit_codes.hpp), and the watchdog that bounds its way out.
 //
 // Once a service knows it is stopping - it finished, it failed, it was told why it must
 // stop, or it was interrupted - what is left (the deliveries of its last samples, the
@@ -9,13 +10,9 @@
 // exits with the code it was going to return, saying so. The run's record is on disk by
 // then (the logger writes its summary before it deletes its readers); run.sh and the
 // tests remove the shared-memory files left.
-namespace gyrocosim::dds {
+#include "gyrocosim/config/exit_codes.hpp"
 
-// 0 the run finished; 1 this service failed (usage, configuration, start-up, DDS, physics,
-// bad sample); 2 it stopped because another service failed or was lost; 128 + signal
-// when interrupted by SIGINT/SIGTERM.
-inline constexpr int kExitFailed = 1;
-inline constexpr int kExitPeerFailed = 2;
+namespace gyrocosim::dds {
 
 inline constexpr unsigned kExitLimit_s = 15;
 
