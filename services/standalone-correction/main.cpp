@@ -1,8 +1,9 @@
 // gyro-standalone-correction: a correction computer written only from the README's
-// replacement contract (IDL types, topic names, QoS profiles, lockstep protocol).
+// replacement contract (IDL types, topic names, partition, QoS profiles, lockstep protocol).
 //   gyro-standalone-correction SCENARIO.yaml [--domain N] [--run-id ID] [--peer-timeout S]
 // QoS comes from the Fast DDS XML file in FASTRTPS_DEFAULT_PROFILES_FILE (the launch
-// scripts set it). Exit codes as the project's services: 0 ok, 1 own failure, 2 a peer failed.
+// scripts set it). Exit codes: the README's table (written here as numbers: this program
+// includes no project header but the generated IDL types).
 #include <yaml-cpp/yaml.h>
 
 #include <chrono>
@@ -13,6 +14,7 @@
 #include <fstream>
 #include <iostream>
 #include <optional>
+#include <set>
 #include <sstream>
 #include <stdexcept>
 #include <string>
@@ -26,6 +28,7 @@
 #include <fastdds/dds/subscriber/SampleInfo.hpp>
 #include <fastdds/dds/subscriber/Subscriber.hpp>
 #include <fastdds/dds/topic/Topic.hpp>
+#include <fastdds/rtps/common/InstanceHandle.h>
 
 #include "gyrocosim_topicsPubSubTypes.h"
 
@@ -40,6 +43,55 @@ namespace msg = gyrocosim::msg;
 struct PeerFailed : std::runtime_error {
   using std::runtime_error::runtime_error;
 };
+
+// The README's exit codes.
+constexpr int kExitFailed = 1, kExitPeerFailed = 2, kExitUsage = 1;
+constexpr int kProtocolVersion = 4;
+constexpr std::size_t kRoles = msg::ROLE_LOGGER + 1;
+
+// A string from the wire, printable: control and non-ASCII bytes, quote and backslash
+// escaped, so that a sender cannot write to our terminal.
+std::string escaped(const std::string& text) {
+  std::string out = "\"";
+  for (unsigned char c : text) {
+    if (c == '"' || c == '\\') {
+      out += '\\';
+      out += static_cast<char>(c);
+    } else if (c < 0x20 || c >= 0x7f) {
+      char code[8];
+      std::snprintf(code, sizeof code, "\\x%02x", c);
+      out += code;
+    } else {
+      out += static_cast<char>(c);
+    }
+  }
+  return out + "\"";
+}
+
+std::string hex(std::uint64_t value) {
+  char text[24];
+  std::snprintf(text, sizeof text, "%016llx", static_cast<unsigned long long>(value));
+  return text;
+}
+
+// Why a Status from the wire cannot be used (empty: it can). Every value that is used
+// later is range-checked here first.
+std::string status_fault(const msg::Status& st, std::int64_t steps) {
+  const auto role = static_cast<std::uint32_t>(st.role());
+  const auto state = static_cast<std::uint32_t>(st.state());
+  if (role >= kRoles) return "role " + std::to_string(role) + " is not one of 0..3 (trajectory, plant, correction, logger)";
+  if (state > msg::STATE_STOPPED) {
+    return "state " + std::to_string(state) + " is not one of 0..6 (starting, ready, running, done, finished, failed, stopped)";
+  }
+  if (st.instance().size() == 0 || st.instance().size() > 63) {
+    return "instance of " + std::to_string(st.instance().size()) + " characters (1 to 63 allowed)";
+  }
+  if (st.steps() != steps) return "steps " + std::to_string(st.steps()) + " (this run's last step is " + std::to_string(steps) + ")";
+  if (st.step() < -1 || st.step() > steps) {
+    return "step " + std::to_string(st.step()) + " is outside [-1, " + std::to_string(steps) + "]";
+  }
+  return {};
+}
 
 volatile std::sig_atomic_t g_signal = 0;
 extern "C" void on_signal(int s) { g_signal = s; }
@@ -102,7 +154,9 @@ Setup read_setup(const std::string& path) {
   return s;
 }
 
-// Roitenberg's law (1.2)-(1.3), from MODEL.md.
+// Roitenberg's law (1.2)-(1.3), from MODEL.md. It stands in three places on purpose: here,
+// common/laws (the built-in roitenberg1965) and deploy/plugins/example-law (C); the tests
+// require all three to give the same files bit for bit, so change them together.
 msg::Torques law(const Setup& s, const msg::Measurement& m, double v, double phi) {
   const double H = 2.0 * s.B * std::cos(s.epsilon), Xi = 2.0 * s.B * std::sin(s.epsilon);
   const double v_r = v / s.R;
@@ -128,8 +182,15 @@ class Computer {
     check(factory->get_participant_qos_from_profile("gyrocosim_participant", pqos), "profile gyrocosim_participant");
     pqos.name("gyro-standalone-correction");
     participant_ = created(factory->create_participant(static_cast<fdds::DomainId_t>(domain), pqos), "the participant");
-    pub_ = created(participant_->create_publisher(fdds::PUBLISHER_QOS_DEFAULT), "the publisher");
-    sub_ = created(participant_->create_subscriber(fdds::SUBSCRIBER_QOS_DEFAULT), "the subscriber");
+    // Runs share a domain: every endpoint of a run is in the partition named from its run id.
+    char partition[40];
+    std::snprintf(partition, sizeof partition, "gyrocosim.run.%016llx", static_cast<unsigned long long>(run_id));
+    fdds::PublisherQos pub_qos = fdds::PUBLISHER_QOS_DEFAULT;
+    pub_qos.partition().push_back(partition);
+    fdds::SubscriberQos sub_qos = fdds::SUBSCRIBER_QOS_DEFAULT;
+    sub_qos.partition().push_back(partition);
+    pub_ = created(participant_->create_publisher(pub_qos), "the publisher");
+    sub_ = created(participant_->create_subscriber(sub_qos), "the subscriber");
 
     fdds::DataWriterQos sw;
     check(pub_->get_datawriter_qos_from_profile("gyrocosim_status_writer", sw), "profile gyrocosim_status_writer");
@@ -173,7 +234,7 @@ class Computer {
         announce(msg::STATE_READY, -1);
         ready = true;
       }
-      if (Clock::now() > deadline) throw std::runtime_error("start-up: peers missing after the peer timeout");
+      if (Clock::now() > deadline) throw std::runtime_error("start-up: peers missing after the peer timeout: " + missing());
       status_r_->wait_for_unread_message(Duration_t(0, 20000000));
     }
     msg::InstrumentsBatch batch;  // the instruments of steps batch.step() on (1 to 32 of them)
@@ -185,6 +246,7 @@ class Computer {
         if (batch.readings().empty()) throw std::runtime_error("gyrocosim/instruments: an empty batch at step " + std::to_string(k));
       }
       const msg::Instruments ins = batch.readings()[next++];
+      keep_alive();
       const msg::Measurement m = take<msg::Measurement>(measurements_, "gyrocosim/measurements", k);
       msg::Torques t = law(s_, m, ins.speed(), ins.lat());
       for (double x : {t.m_zeta(), t.m_xstar(), t.m_z(), t.m_y1()}) {
@@ -223,8 +285,8 @@ class Computer {
   }
 
   void announce(msg::State state, std::int64_t step, const std::string& message = {}) {
-    msg::Status st;
-    st.protocol_version(3);  // README: the lockstep protocol
+    msg::Status& st = status_;
+    st.protocol_version(kProtocolVersion);  // README: the lockstep protocol
     st.run_id(run_id_);
     st.scenario_hash(s_.hash);
     st.role(msg::ROLE_CORRECTION);
@@ -233,26 +295,45 @@ class Computer {
     st.steps(s_.steps);
     st.instance(("gyro-standalone-correction:" + std::to_string(getpid())).substr(0, 63));
     st.message(message.substr(0, 255));
-    if (!status_w_->write(&st)) throw std::runtime_error("writing the status failed");
+    write_status();
+  }
+
+  // Writing the status also asserts the liveliness (MANUAL_BY_TOPIC).
+  void write_status() {
+    if (!status_w_->write(&status_)) throw std::runtime_error("writing the status failed");
+    next_announce_ = Clock::now() + std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(s_.lease / 4));
+  }
+
+  // The contract: the current status again at least every liveliness_timeout / 4, so that
+  // an observer that joins late sees it, and the lease is kept.
+  void keep_alive() {
+    if (Clock::now() >= next_announce_) write_status();
   }
 
   // Liveliness, signals, and the peers' states.
   void poll() {
-    if (Clock::now() >= next_assert_) {
-      check(status_w_->assert_liveliness(), "asserting liveliness");
-      next_assert_ = Clock::now() + std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(s_.lease / 4));
-    }
+    keep_alive();
     if (g_signal) throw std::runtime_error("interrupted by signal " + std::to_string(g_signal));
     msg::Status st;
     fdds::SampleInfo info;
     while (status_r_->take_next_sample(&st, &info) == ReturnCode::RETCODE_OK) {
-      if (!info.valid_data || st.role() == msg::ROLE_CORRECTION) continue;
-      if (st.run_id() != run_id_ || st.scenario_hash() != s_.hash) {
-        throw std::runtime_error("a peer of another run or scenario is on this domain");
+      if (!info.valid_data) continue;
+      // Another protocol, run (in this run's partition: misconfigured or forged) or
+      // scenario: refused, as the contract says.
+      if (st.protocol_version() != kProtocolVersion || st.run_id() != run_id_ || st.scenario_hash() != s_.hash) {
+        throw std::runtime_error("refused " + escaped(st.instance().to_string()) + ": protocol version " +
+                                 std::to_string(st.protocol_version()) + ", run " + hex(st.run_id()) +
+                                 ", scenario hash " + hex(st.scenario_hash()) + "; this program's " +
+                                 std::to_string(kProtocolVersion) + ", " + hex(run_id_) + ", " + hex(s_.hash));
       }
+      if (const std::string fault = status_fault(st, s_.steps); !fault.empty()) {
+        ignore(info, st, fault);
+        continue;
+      }
+      if (st.role() == msg::ROLE_CORRECTION) continue;  // this program (a second one is not its business)
       seen_[st.role()] = st.state() != msg::STATE_STARTING;
       if (st.state() == msg::STATE_FAILED || st.state() == msg::STATE_STOPPED) {
-        throw PeerFailed("peer failed: " + st.message().to_string());
+        throw PeerFailed("peer failed: " + escaped(st.message().to_string()));
       }
       if (st.role() == msg::ROLE_LOGGER && st.state() == msg::STATE_FINISHED) finished_ = true;
     }
@@ -261,7 +342,24 @@ class Computer {
     if (lc.not_alive_count > 0 && !finished_) throw PeerFailed("a peer lost its liveliness");
   }
 
+  // A bad Status is ignored, with one warning per sender (its writer's GUID).
+  void ignore(const fdds::SampleInfo& info, const msg::Status& st, const std::string& fault) {
+    std::ostringstream writer;
+    writer << eprosima::fastrtps::rtps::iHandle2GUID(info.publication_handle);
+    if (!warned_.insert(writer.str()).second) return;
+    std::cerr << "gyro-standalone-correction: warning: gyrocosim/status: ignoring the statuses of writer " << writer.str()
+              << " (instance " << escaped(st.instance().to_string()) << "): " << fault << "\n";
+  }
+
   bool peers_ready() const { return seen_[msg::ROLE_TRAJECTORY] && seen_[msg::ROLE_PLANT] && seen_[msg::ROLE_LOGGER]; }
+  std::string missing() const {
+    std::string names;
+    const char* role_names[kRoles] = {"trajectory", "plant", "correction", "logger"};
+    for (std::size_t r = 0; r < kRoles; ++r) {
+      if (r != msg::ROLE_CORRECTION && !seen_[r]) names += std::string(names.empty() ? "" : ", ") + role_names[r];
+    }
+    return names;
+  }
 
   template <class Msg>
   Msg take(fdds::DataReader* reader, const char* name, std::int64_t step) {
@@ -288,10 +386,12 @@ class Computer {
   fdds::Subscriber* sub_ = nullptr;
   fdds::DataWriter *status_w_ = nullptr, *torques_ = nullptr;
   fdds::DataReader *status_r_ = nullptr, *instruments_ = nullptr, *measurements_ = nullptr;
-  bool seen_[4] = {false, false, false, false};
+  bool seen_[kRoles] = {};  // indexed by a role checked by status_fault
+  std::set<std::string> warned_;
+  msg::Status status_;
   bool finished_ = false;
   std::int64_t last_ = -1;
-  Clock::time_point next_assert_{};
+  Clock::time_point next_announce_{};
 };
 
 }  // namespace
@@ -318,7 +418,7 @@ int main(int argc, char** argv) {
   } catch (const std::exception& e) {
     std::cerr << "gyro-standalone-correction: " << e.what()
               << "\nusage: gyro-standalone-correction SCENARIO.yaml [--domain N] [--run-id ID] [--peer-timeout S]\n";
-    return 1;
+    return kExitUsage;
   }
   std::signal(SIGINT, on_signal);
   std::signal(SIGTERM, on_signal);
@@ -332,14 +432,14 @@ int main(int argc, char** argv) {
     } catch (const PeerFailed& e) {
       std::cerr << "gyro-standalone-correction: stopped: " << e.what() << "\n";
       computer.fail(e.what(), true);
-      return 2;
+      return kExitPeerFailed;
     } catch (const std::exception& e) {
       std::cerr << "gyro-standalone-correction: " << e.what() << "\n";
       computer.fail(e.what(), false);
-      return 1;
+      return kExitFailed;
     }
   } catch (const std::exception& e) {
     std::cerr << "gyro-standalone-correction: " << e.what() << "\n";
-    return 1;
+    return kExitFailed;
   }
 }
