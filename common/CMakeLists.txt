@@ -17,4 +17,6 @@ gyrocosim_library(trajectory gyrocosim::model gyrocosim::config)
 gyrocosim_library(stability gyrocosim::model gyrocosim::config Eigen3::Eigen)
 gyrocosim_library(output gyrocosim::model gyrocosim::config)
 target_compile_definitions(gyrocosim_output PRIVATE GYROCOSIM_VERSION="${GYROCOSIM_VERSION}")
+# The lockstep protocol's rules (no middleware: services/dds adapts them to Fast DDS).
+gyrocosim_library(federation)
 gyrocosim_library(sim gyrocosim::model gyrocosim::config gyrocosim::laws gyrocosim::trajectory gyrocosim::output)

@@ -108,7 +108,10 @@ EOF
 # Permissions: one grant per identity, default DENY. Who publishes what follows
 # services/*/main.cpp; every service publishes and reads the status topic (start-up
 # handshake, the logger's progress, end of run, faults).
+# Every endpoint lives in the partition of its run (services/dds/participant.hpp).
 topics() { local t; for t in "$@"; do printf '<topic>gyrocosim/%s</topic>' "$t"; done; }
+partitions='<partitions><partition>gyrocosim.run.*</partition></partitions>'
+
 grant() {
   local name="$1" publish="$2" subscribe="$3"
   # shellcheck disable=SC2086 # word splitting of the topic lists is intended
@@ -118,8 +121,8 @@ grant() {
       <validity><not_before>$not_before</not_before><not_after>$not_after</not_after></validity>
       <allow_rule>
         $domains
-        <publish><topics>$(topics $publish)</topics></publish>
-        <subscribe><topics>$(topics $subscribe)</topics></subscribe>
+        <publish><topics>$(topics $publish)</topics>$partitions</publish>
+        <subscribe><topics>$(topics $subscribe)</topics>$partitions</subscribe>
       </allow_rule>
       <default>DENY</default>
     </grant>

@@ -6,7 +6,7 @@ file(GLOB dds_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/*.cpp)
 add_library(gyrocosim_dds STATIC ${dds_sources})
 target_include_directories(gyrocosim_dds PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_compile_options(gyrocosim_dds PRIVATE ${GYROCOSIM_WARNINGS})
-target_link_libraries(gyrocosim_dds PUBLIC gyrocosim_idl gyrocosim::config gyrocosim::model
+target_link_libraries(gyrocosim_dds PUBLIC gyrocosim_idl gyrocosim::config gyrocosim::model gyrocosim::federation
                       fastrtps fastcdr Threads::Threads)
 # Compiled into each program that links gyrocosim_dds, not into the archive (nothing
 # references it, so the linker would leave it out): see the file.

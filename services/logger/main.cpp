@@ -117,9 +117,8 @@ void run(dds::ServiceContext& context) {
   output::RunSummary summary;
   summary.mode = "distributed";
   summary.steps = last;
-  summary.simulated_s = model::step_time_s(last, dt_ns);
   output::AlphaTracker alpha;
-  ProgressLine progress(context.options.progress, summary.simulated_s);
+  ProgressLine progress(context.options.progress, model::step_time_s(last, dt_ns));
   auto record = [&]() {
     summary.wall_s = std::chrono::duration<double>(Clock::now() - session.started_at()).count();
     summary.alpha = alpha.stats();
@@ -149,20 +148,18 @@ void run(dds::ServiceContext& context) {
     tables->close();
     record();
     // Interrupted also when a peer's report of its own SIGINT/SIGTERM came in first.
-    const bool interrupted = dynamic_cast<const dds::Interrupted*>(&e) != nullptr || dds::pending_signal() != 0;
+    const auto* error = dynamic_cast<const dds::Error*>(&e);
+    const bool interrupted = (error != nullptr && error->code() == dds::Errc::interrupted) || dds::pending_signal() != 0;
     summary.status = interrupted ? "interrupted" : "failed";
     summary.error = e.what();
     output::write_summary(dir, scenario, summary);
   };
   try {
     session.start();
-  } catch (const std::exception& e) {
-    // A refusal (a second logger, a run under way: plain runtime_error) must not touch the
-    // files; any other start-up failure ends this run, and the run directory says so.
-    const bool ends_run = dynamic_cast<const dds::PeerError*>(&e) != nullptr ||
-                          dynamic_cast<const dds::Interrupted*>(&e) != nullptr ||
-                          dynamic_cast<const dds::DdsError*>(&e) != nullptr;
-    if (ends_run) {
+  } catch (const dds::Error& e) {
+    // A refusal (a second logger, a run under way) must not touch the files; any other
+    // start-up failure ends this run, and the run directory says so.
+    if (e.code() != dds::Errc::refused) {
       tables.emplace(dir);
       write_failure(e);
     }

@@ -61,10 +61,10 @@ void run(dds::ServiceContext& context) {
         }
         motion = dds::from_msg(*sample);
       }
-      // At most kPlantLead steps ahead of the logger; then the pace.
-      if (session.logger_step() < k - dds::kPlantLead) {
+      // At most kPlantLead steps ahead of the logger (the window); then the pace.
+      if (!session.window_open(k)) {
         records.send();
-        return dds::StepLoop::blocked_until(Clock::now() + std::chrono::milliseconds(1));
+        return dds::StepLoop::blocked_on_window();
       }
       if (const auto due = pacer.due(k); Clock::now() < due) {
         records.send();

@@ -1,6 +1,6 @@
 // gyro-trajectory: the vehicle's true motion and what its instruments report, for every
 // step, in batches of up to 32 steps (topics vehicle and instruments). It needs no input,
-// so it runs ahead of the loop, at most kTrajectoryLead steps ahead of the logger, and so
+// so it runs ahead of the loop, at most kTrajectoryLead steps ahead of the logger (the window), and so
 // is never on the critical path.
 #include "gyrocosim/dds/endpoints.hpp"
 #include "gyrocosim/dds/service.hpp"
@@ -26,9 +26,9 @@ void run(dds::ServiceContext& context) {
   session.start();
   const std::int64_t last = scenario.cosim.steps;
   for (std::int64_t k = 0; k <= last; ++k) {
-    if (session.logger_step() < k - dds::kTrajectoryLead) {
+    if (!session.window_open(k)) {
       if (!vehicle.empty()) send(k - 1);
-      session.wait_for_logger(k - dds::kTrajectoryLead);
+      session.wait_for_window(k);
     }
     const model::VehicleState truth = path.at(k);
     vehicle.add(dds::to_msg(truth), k);

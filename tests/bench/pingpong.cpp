@@ -345,7 +345,7 @@ class InlineLoop {
 // role listen: a passive reader of every topic that takes the samples of each round trip
 // in order, and, like gyro-logger, lets a few accumulate when the last one is not there.
 int listen(const Options& o) {
-  Participant participant(o.domain, "gyro-bench-pingpong-listen");
+  Participant participant(o.domain, "gyro-bench-pingpong-listen", gyrocosim::dds::run_partition(0));
   Reader ping_reader(participant, kPingTopic, fdds::TypeSupport(new gyrocosim::msg::MeasurementPubSubType()), nullptr);
   Reader pong_reader(participant, kPongTopic, fdds::TypeSupport(new gyrocosim::msg::TorquesPubSubType()), nullptr);
   std::unique_ptr<Reader> record_reader;
@@ -369,7 +369,7 @@ int listen(const Options& o) {
 int run(const Options& o) {
   gyrocosim::dds::load_profiles(o.profile);
   if (o.role == "listen") return listen(o);
-  Participant participant(o.domain, "gyro-bench-pingpong-" + o.role);
+  Participant participant(o.domain, "gyro-bench-pingpong-" + o.role, gyrocosim::dds::run_partition(0));
   const bool ping = o.role == "ping";
   fdds::TypeSupport ping_type(new gyrocosim::msg::MeasurementPubSubType());
   fdds::TypeSupport pong_type(new gyrocosim::msg::TorquesPubSubType());

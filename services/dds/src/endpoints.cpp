@@ -59,7 +59,7 @@ std::string reader_unmatched(fdds::DataReader* reader, const char* topic) {
   fdds::SubscriptionMatchedStatus matched;
   check(reader->get_subscription_matched_status(matched), std::string("reading the match status of '") + topic + "'");
   if (matched.current_count > 1) {
-    throw std::runtime_error(std::string("topic '") + topic + "' has " + std::to_string(matched.current_count) +
+    throw Refused(std::string("topic '") + topic + "' has " + std::to_string(matched.current_count) +
                              " writers: a second instance of its service is running on this domain");
   }
   if (matched.current_count == 1) return {};
@@ -79,29 +79,29 @@ void check_header(const char* topic, std::uint64_t run_id, std::int64_t step, st
     std::ostringstream text;
     text << "topic '" << topic << "': refused a sample of run 0x" << std::hex << run_id << " (this run is 0x"
          << config.run_id << std::dec << "): another co-simulation publishes on domain " << config.domain;
-    throw std::runtime_error(text.str());
+    throw BadSample(text.str());
   }
   if (step != expected_step) {
     std::ostringstream text;
     text << "topic '" << topic << "': expected step " << expected_step << ", received step " << step
          << (step > expected_step ? " (steps went missing)" : " (a step went back or came twice)");
     if (expected_step == 0) text << "; this service joined a run already under way?";
-    throw std::runtime_error(text.str());
+    throw BadSample(text.str());
   }
   if (t_ns != step * config.dt_ns) {
     std::ostringstream text;
     text << "topic '" << topic << "', step " << step << ": t_ns = " << t_ns << " but step * dt_ns = "
          << step * config.dt_ns << " (the services disagree on cosim.dt)";
-    throw std::runtime_error(text.str());
+    throw BadSample(text.str());
   }
 }
 
-void check_batch_size(const char* topic, std::size_t count, std::int64_t step, bool sending) {
+void check_batch_size(const char* topic, std::size_t count, std::int64_t step) {
   if (count >= 1 && count <= kBatchSteps) return;
   std::ostringstream text;
   text << "topic '" << topic << "', step " << step << ": a batch of " << count << " steps (1 to " << kBatchSteps
-       << " allowed)" << (sending ? " (refused to publish it)" : " (received)");
-  throw std::runtime_error(text.str());
+       << " allowed) (received)";
+  throw BadSample(text.str());
 }
 
 void check_fields(const char* topic, std::int64_t step, const Field* fields, std::size_t count, bool sending) {
@@ -110,7 +110,7 @@ void check_fields(const char* topic, std::int64_t step, const Field* fields, std
       std::ostringstream text;
       text << "topic '" << topic << "', step " << step << ": field '" << fields[i].first << "' is "
            << fields[i].second << (sending ? " (refused to publish it)" : " (received)");
-      throw std::runtime_error(text.str());
+      throw BadSample(text.str());
     }
   }
 }

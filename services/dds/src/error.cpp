@@ -13,7 +13,7 @@ std::string signal_text(int signal_number) {
 }  // namespace
 
 Interrupted::Interrupted(int signal_number)
-    : std::runtime_error(signal_text(signal_number)), signal_(signal_number) {}
+    : Error(Errc::interrupted, signal_text(signal_number)), signal_(signal_number) {}
 
 const char* return_code_name(const ReturnCode& rc) {
   switch (rc()) {

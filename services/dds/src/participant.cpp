@@ -101,7 +101,13 @@ void load_profiles(const std::string& profile_file) {
   }
 }
 
-Participant::Participant(int domain, const std::string& name) : domain_(domain), name_(name) {
+std::string run_partition(std::uint64_t run_id) {
+  char text[32];
+  std::snprintf(text, sizeof text, "gyrocosim.run.%016llx", static_cast<unsigned long long>(run_id));
+  return text;
+}
+
+Participant::Participant(int domain, const std::string& name, const std::string& partition) : name_(name) {
   auto* factory = fdds::DomainParticipantFactory::get_instance();
   fdds::DomainParticipantQos qos;
   check(factory->get_participant_qos_from_profile(kParticipantProfile, qos),
@@ -116,8 +122,12 @@ Participant::Participant(int domain, const std::string& name) : domain_(domain),
   participant_ = check_created(factory->create_participant(static_cast<fdds::DomainId_t>(domain), qos),
                                "the DDS participant on domain " + std::to_string(domain));
   try {
-    publisher_ = check_created(participant_->create_publisher(fdds::PUBLISHER_QOS_DEFAULT), "the publisher");
-    subscriber_ = check_created(participant_->create_subscriber(fdds::SUBSCRIBER_QOS_DEFAULT), "the subscriber");
+    fdds::PublisherQos publisher_qos = fdds::PUBLISHER_QOS_DEFAULT;
+    publisher_qos.partition().push_back(partition.c_str());
+    publisher_ = check_created(participant_->create_publisher(publisher_qos), "the publisher");
+    fdds::SubscriberQos subscriber_qos = fdds::SUBSCRIBER_QOS_DEFAULT;
+    subscriber_qos.partition().push_back(partition.c_str());
+    subscriber_ = check_created(participant_->create_subscriber(subscriber_qos), "the subscriber in partition '" + partition + "'");
   } catch (...) {
     participant_->delete_contained_entities();
     factory->delete_participant(participant_);

@@ -152,13 +152,8 @@ int service_main(int argc, char** argv, msg::Role role, const char* program, con
     return kExitFailed;
   }
 
-  // What this service had done, added to its own message (the reason passed on to the
-  // peers stays unchanged, so that every service quotes the first failure as it was).
-  auto progress = [&session]() {
-    const std::int64_t done = session->last_done();
-    return done >= 0 ? " (this service completed every step up to " + std::to_string(done) + ")"
-                     : std::string(" (this service completed no step)");
-  };
+  // What this service had done is added to its own message; the reason passed on to the
+  // peers stays unchanged, so that every service quotes the first failure as it was.
   const int code = [&]() {
     try {
       ServiceContext context{scenario, options, *session};
@@ -169,11 +164,11 @@ int service_main(int argc, char** argv, msg::Role role, const char* program, con
       session->announce_failure(e.what(), true);
       return kExitPeerFailed;
     } catch (const Interrupted& e) {
-      std::cerr << program << ": " << e.what() << progress() << "\n";
+      std::cerr << program << ": " << e.what() << session->progress_note() << "\n";
       session->announce_failure(std::string(program) + ": " + e.what(), false);
       return 128 + e.signal_number();
     } catch (const std::exception& e) {
-      std::cerr << program << ": " << e.what() << progress() << "\n";
+      std::cerr << program << ": " << e.what() << session->progress_note() << "\n";
       session->announce_failure(std::string(program) + ": " + e.what(), false);
       return kExitFailed;
     }

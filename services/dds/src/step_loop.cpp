@@ -9,7 +9,14 @@ namespace {
 constexpr int kLockAttempts = 64;
 }  // namespace
 
-StepLoop::StepLoop(Session& session) : session_(session), listener_(*this) {}
+StepLoop::StepLoop(Session& session) : session_(session), listener_(*this) {
+  session_.set_status_arrival_hook([this] {
+    status_arrived_.store(true);
+    wake_main_.notify_one();
+  });
+}
+
+StepLoop::~StepLoop() { session_.set_status_arrival_hook({}); }
 
 StepLoop::Progress StepLoop::run_ready() {
   while (!(*done_)()) {
@@ -64,6 +71,7 @@ void StepLoop::run(const std::function<Progress()>& try_step, const std::functio
   done_ = &done;
   for (;;) {
     if (error_) std::rethrow_exception(error_);
+    status_arrived_.store(false);
     session_.poll();  // faults, signals, liveliness, the logger's progress
     blocked_ = false;
     arrived_.store(false);
@@ -77,7 +85,8 @@ void StepLoop::run(const std::function<Progress()>& try_step, const std::functio
     // once it may (the logger's progress arrives on the status topic read by poll()).
     const auto until = p.kind == Progress::blocked ? std::min(p.until, now + kWaitSlice) : now + kWaitSlice;
     wake_main_.wait_until(lock, until, [&] {
-      return error_ != nullptr || done() || arrived_.load() || (p.kind != Progress::blocked && blocked_);
+      return error_ != nullptr || done() || arrived_.load() || (p.kind != Progress::blocked && blocked_) ||
+             (p.kind == Progress::blocked && status_arrived_.load());
     });
   }
 }

@@ -34,7 +34,7 @@ void delete_data_writer(Session& session, eprosima::fastdds::dds::DataWriter* wr
 void delete_data_reader(Session& session, eprosima::fastdds::dds::DataReader* reader) noexcept;
 std::string writer_unmatched(eprosima::fastdds::dds::DataWriter* writer, const char* topic, int expected_readers);
 std::string reader_unmatched(eprosima::fastdds::dds::DataReader* reader, const char* topic);
-// Throw std::runtime_error naming topic, expected and received step/run, or the field.
+// Throw BadSample naming topic, expected and received step/run, or the field.
 void check_header(const char* topic, std::uint64_t run_id, std::int64_t step, std::int64_t t_ns,
                   const SessionConfig& config, std::int64_t expected_step);
 void check_fields(const char* topic, std::int64_t step, const Field* fields, std::size_t count, bool sending);
@@ -50,8 +50,8 @@ struct is_batch : std::false_type {};
 template <class Msg>
 struct is_batch<Msg, std::void_t<typename BatchTraits<Msg>::Element>> : std::true_type {};
 
-// Throws unless 1 <= count <= kBatchSteps, naming the topic and the step.
-void check_batch_size(const char* topic, std::size_t count, std::int64_t step, bool sending);
+// On receipt: throws BadSample unless 1 <= count <= kBatchSteps, naming the topic and the step.
+void check_batch_size(const char* topic, std::size_t count, std::int64_t step);
 
 template <class Msg>
 std::int64_t steps_in(const Msg& sample) {
@@ -68,13 +68,12 @@ void check_element(const Msg& batch, std::size_t i, std::int64_t step, bool send
   const auto fields = BatchTraits<Msg>::fields(BatchTraits<Msg>::elements(batch)[i]);
   check_fields(TopicTraits<Msg>::name, step + static_cast<std::int64_t>(i), fields.data(), fields.size(), sending);
 }
-// Throws naming the topic, the step and the first field that is not finite (a batch: its
-// size too, then each element's).
+// Throws naming the topic, the step and the first field that is not finite (a batch: of
+// each element).
 template <class Msg>
 void check_data(const Msg& sample, std::int64_t step, bool sending) {
   if constexpr (is_batch<Msg>::value) {
     const std::size_t n = BatchTraits<Msg>::elements(sample).size();
-    check_batch_size(TopicTraits<Msg>::name, n, step, sending);
     for (std::size_t i = 0; i < n; ++i) check_element(sample, i, step, sending);
   } else {
     const auto fields = TopicTraits<Msg>::fields(sample);
@@ -88,7 +87,7 @@ template <class Msg>
 std::exception_ptr check_received(Msg& sample, std::int64_t step) {
   if constexpr (is_batch<Msg>::value) {
     auto& elements = BatchTraits<Msg>::elements(sample);
-    check_batch_size(TopicTraits<Msg>::name, elements.size(), step, false);
+    check_batch_size(TopicTraits<Msg>::name, elements.size(), step);
     for (std::size_t i = 0; i < elements.size(); ++i) {
       try {
         check_element(sample, i, step, false);

@@ -1,6 +1,7 @@
 #pragma once
-// Every DDS call whose result matters goes through these checks: an ignored return
-// code is a bug, so a failure becomes an exception that says what was being done.
+// One error type for every way a service stops, with a code that says which (the logger
+// and service_main decide by the code, exit.hpp maps it to the exit code). Every DDS call
+// whose result matters goes through check(): an ignored return code is a bug.
 #include <stdexcept>
 #include <string>
 
@@ -11,20 +12,42 @@ namespace gyrocosim::dds {
 
 using ReturnCode = eprosima::fastrtps::types::ReturnCode_t;
 
-// A DDS operation failed (the message names the operation and the return code).
-class DdsError : public std::runtime_error {
- public:
-  using std::runtime_error::runtime_error;
+enum class Errc {
+  dds,          // a DDS operation failed, or start-up timed out (this service fails)
+  refused,      // this service may not join the run (another run's status, a second
+                // instance, protocol or scenario mismatch, a run under way): the run's
+                // files are left untouched
+  bad_sample,   // a sample read from the wire is out of range, not finite, out of step
+  peer_failed,  // another service failed or was lost: this one stops because of it
+  interrupted,  // SIGINT or SIGTERM
 };
 
-// Another service failed or was lost: this one stops because of it (exit code 2).
-class PeerError : public std::runtime_error {
+class Error : public std::runtime_error {
  public:
-  using std::runtime_error::runtime_error;
+  Error(Errc code, const std::string& what) : std::runtime_error(what), code_(code) {}
+  Errc code() const { return code_; }
+
+ private:
+  Errc code_;
 };
 
-// SIGINT or SIGTERM arrived (exit code 128 + signal).
-class Interrupted : public std::runtime_error {
+class DdsError : public Error {
+ public:
+  explicit DdsError(const std::string& what) : Error(Errc::dds, what) {}
+};
+class Refused : public Error {
+ public:
+  explicit Refused(const std::string& what) : Error(Errc::refused, what) {}
+};
+class BadSample : public Error {
+ public:
+  explicit BadSample(const std::string& what) : Error(Errc::bad_sample, what) {}
+};
+class PeerError : public Error {
+ public:
+  explicit PeerError(const std::string& what) : Error(Errc::peer_failed, what) {}
+};
+class Interrupted : public Error {
  public:
   explicit Interrupted(int signal_number);
   int signal_number() const { return signal_; }

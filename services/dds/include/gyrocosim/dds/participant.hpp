@@ -37,23 +37,27 @@ void load_profiles(const std::string& profile_file);
 
 struct LossyTransportStats;
 
+// Runs share a domain: every endpoint of a run lives in the DDS partition of its run id,
+// so that samples of another run never reach its readers (a partition is matched before
+// any sample is sent). An observer that lists the runs subscribes to kAnyRunPartition.
+std::string run_partition(std::uint64_t run_id);  // "gyrocosim.run.<16 hex digits>"
+inline constexpr const char* kAnyRunPartition = "gyrocosim.run.*";
+
 class Participant {
  public:
-  Participant(int domain, const std::string& name);
+  // The publisher and the subscriber are in `partition` (run_partition or kAnyRunPartition).
+  Participant(int domain, const std::string& name, const std::string& partition);
   ~Participant();
   Participant(const Participant&) = delete;
   Participant& operator=(const Participant&) = delete;
 
-  eprosima::fastdds::dds::DomainParticipant* get() const { return participant_; }
   eprosima::fastdds::dds::Publisher* publisher() const { return publisher_; }
   eprosima::fastdds::dds::Subscriber* subscriber() const { return subscriber_; }
-  int domain() const { return domain_; }
 
   // The topic of that name, created (and its type registered) on first use.
   eprosima::fastdds::dds::Topic* topic(const std::string& name, eprosima::fastdds::dds::TypeSupport type);
 
  private:
-  int domain_ = 0;
   std::string name_;
   eprosima::fastdds::dds::DomainParticipant* participant_ = nullptr;
   eprosima::fastdds::dds::Publisher* publisher_ = nullptr;

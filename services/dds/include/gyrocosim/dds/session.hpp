@@ -1,45 +1,35 @@
 #pragma once
 // The co-simulation protocol around the data topics, on the status topic
-// ("gyrocosim/status": reliable, TRANSIENT_LOCAL, one sample per service kept):
+// ("gyrocosim/status": reliable, TRANSIENT_LOCAL, one sample per service kept). Its rules
+// (membership, start-up in any order, refusals, the flow-control window, failures and
+// lost peers, the end of run) are federation::Protocol's (common/federation); this is its
+// Fast DDS adapter: it feeds the protocol the status samples, the lost status writers and
+// the clock, and does what the protocol says (announce, start, throw).
 //
-// start-up  every service creates all its endpoints, announces STARTING, and announces
-//           READY once each of its writers has matched the readers it expects and each
-//           of its readers has matched its one writer. It starts when all four roles are
-//           READY with the same protocol version, run id and scenario hash (and it has
-//           the last sample of every status writer it matched), or fails after
-//           cosim.peer_timeout naming the services it did not see.
 // each step see services/*/main.cpp: every sample carries run id and step, and a service
 //           takes step k of a topic only after step k-1 (a gap, a repeat, another run or
-//           a non-finite value is an error naming topic, step and field). The logger
-//           announces RUNNING with its last written step every kProgressInterval steps;
-//           the plant stays at most kPlantLead steps and the trajectory at most
-//           kTrajectoryLead steps ahead of it, so no history can grow without bound.
-// end       every writing service waits until its last samples are acknowledged,
-//           announces DONE and waits for the logger's FINISHED (files closed, summary
-//           written); then everyone exits 0.
-// faults    a service that fails announces FAILED with the reason; a peer whose status
-//           writer loses liveliness (MANUAL_BY_TOPIC, asserted by the main thread's
-//           waits, takes and writes; lease cosim.liveliness_timeout) or leaves before FINISHED
-//           is lost. Either stops every other service (PeerError), which announces
-//           STOPPED passing the first failure on unchanged. A service that fails
-//           itself gives what it wrote up to 1 s to be acknowledged (so the logger
-//           records it: deliver_before_teardown).
-// intruders a second instance of a role refuses to join a run that has one, or a run
-//           under way (the logger has recorded a step: impossible before a member's
-//           step 0); the run ignores it and goes on. Should one
-//           get past start-up all the same (discovery showed it the others before the
-//           instance that has its role), the readers take samples only from the
-//           participants of the run's members (from_member), so nothing of it is mixed
-//           in. A service of another run id on the domain stops the run with an error
-//           naming both runs (fail safe: its endpoints match this run's, and a reader
-//           that never takes would in the end block this run's reliable writers; runs
-//           are isolated by domain). Every sample's run id is checked too.
+//           a non-finite value is an error naming topic, step and field).
+// liveness  MANUAL_BY_TOPIC liveliness on the status writer, asserted by the main
+//           thread's waits, takes and writes (lease cosim.liveliness_timeout): every
+//           quarter lease the service announces its state again (RUNNING with its last
+//           step once the run is under way), which asserts it and lets an observer that
+//           joins late see every member within a quarter lease.
+// faults    a service that fails announces FAILED with the reason; one that stops
+//           because of another announces STOPPED passing the first failure on
+//           unchanged. A service that fails itself gives what it wrote up to 1 s to be
+//           acknowledged (so the logger records it: deliver_before_teardown).
+// runs      every endpoint lives in the partition of its run id (run_partition): runs
+//           on one domain never see each other's samples. Should a second instance of a
+//           role get past start-up all the same (discovery showed it the others before
+//           the instance that has its role), the readers take samples only from the
+//           participants of the run's members (from_member).
 #include <atomic>
 #include <chrono>
 #include <cstdint>
 #include <functional>
 #include <memory>
 #include <mutex>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -49,14 +39,15 @@
 
 #include "gyrocosim/dds/participant.hpp"
 #include "gyrocosim/dds/topics.hpp"
+#include "gyrocosim/federation/protocol.hpp"
 
 namespace gyrocosim::dds {
 
-inline constexpr std::uint32_t kProtocolVersion = 3;
+inline constexpr std::uint32_t kProtocolVersion = 4;
 inline constexpr const char* kStatusTopic = "gyrocosim/status";
-inline constexpr std::int64_t kProgressInterval = 32;
-inline constexpr std::int64_t kPlantLead = 256;
-inline constexpr std::int64_t kTrajectoryLead = 512;
+using federation::kPlantLead;
+using federation::kProgressInterval;
+using federation::kTrajectoryLead;
 // Samples every data history must be able to hold (the largest lead plus one report).
 inline constexpr std::int32_t kMinHistoryDepth = static_cast<std::int32_t>(kTrajectoryLead + 2 * kProgressInterval);
 // How long a wait sleeps before it looks again at faults and signals.
@@ -101,7 +92,6 @@ class Session {
 
   Participant& participant() { return *participant_; }
   const SessionConfig& config() const { return config_; }
-  const std::string& instance() const { return instance_; }
 
   void add(Endpoint* endpoint);
   void remove(Endpoint* endpoint);
@@ -112,7 +102,7 @@ class Session {
   std::chrono::steady_clock::time_point started_at() const { return started_at_; }
 
   // Reads the status topic; throws PeerError if a peer failed or was lost, Interrupted
-  // on a signal, std::runtime_error on another run, protocol version or scenario.
+  // on a signal, Refused on another run, protocol version or scenario.
   void poll();
   // Sleeps at most one slice on the status topic, then poll().
   void idle();
@@ -130,18 +120,25 @@ class Session {
     if (now >= next_assert_) keep_alive_now(now);
   }
 
-  // Flow control: blocks until the logger has written every topic up to `step`.
-  void wait_for_logger(std::int64_t step);
-  std::int64_t logger_step() const { return logger_step_; }
+  // Flow control, the one rule for every service: whether it may work on `step` now
+  // (the plant and the trajectory stay within their lead of the logger's progress).
+  bool window_open(std::int64_t step) const { return protocol_.window_open(step); }
+  // Blocks until window_open(step).
+  void wait_for_window(std::int64_t step);
+  // Called (from a Fast DDS thread; it must not block) when a status sample arrives: the
+  // step loop's main thread, blocked on the window, looks again at once.
+  void set_status_arrival_hook(std::function<void()> hook);
   // Whether a data sample's writer belongs to the participant of the service that has
   // `role` in this run: a second instance that got past start-up all the same (a race of
   // discovery) has its samples discarded, never mixed in.
   bool from_member(msg::Role role, const eprosima::fastrtps::rtps::InstanceHandle_t& publication) const;
   // Data readers record what they received, to name the last step of a lost peer.
-  void note_received(msg::Role from, std::int64_t step) { last_step_from_[from] = step; }
+  void note_received(msg::Role from, std::int64_t step) { protocol_.note_received(to_role(from), step); }
   // The last step this service completed, reported with a failure.
-  void step_done(std::int64_t step) { last_done_ = step; }
-  std::int64_t last_done() const { return last_done_; }
+  void step_done(std::int64_t step) { protocol_.step_done(step); }
+  std::int64_t last_done() const { return protocol_.last_done(); }
+  // The message a service adds to its own error: the last step it completed.
+  std::string progress_note() const;
 
   void announce(msg::State state, std::int64_t step, const std::string& message = {});
   // A data writer deleted while an exception unwinds (this service stops): what it wrote
@@ -166,42 +163,33 @@ class Session {
   void wait_acknowledged(eprosima::fastdds::dds::DataWriter* writer, const std::string& what);
 
  private:
-  struct Peer {
-    std::string instance;
-    msg::Role role = msg::ROLE_TRAJECTORY;
-    msg::State state = msg::STATE_STARTING;
-    std::int64_t step = -1;
-    eprosima::fastrtps::rtps::InstanceHandle_t handle;
-    bool lost = false;  // its status writer lost liveliness or left
-  };
   class StatusListener;
 
+  static federation::Role to_role(msg::Role role) { return static_cast<federation::Role>(role); }
   void keep_alive_now(std::chrono::steady_clock::time_point now);
+  void write_status(msg::State state, std::int64_t step, const std::string& message);
+  // Does what the protocol said: prints a warning, or throws (stop_because for a peer).
+  void act(const federation::Action& action);
   // Prints why this service stops (at once: detection times are read from it), throws PeerError.
   [[noreturn]] void stop_because(const std::string& reason);
   void take_status();
   void check_lost();
-  bool all_ready() const;
-  void refuse_if_under_way() const;
-  std::string startup_report(double waited_s) const;
+  std::size_t status_writers_matched() const;
   std::string own_unmatched() const;
-  const Peer* find_peer(msg::Role role) const;
 
   SessionConfig config_;
   std::string instance_;
+  federation::Protocol protocol_;
   std::unique_ptr<Participant> participant_;
   std::unique_ptr<StatusListener> listener_;
   eprosima::fastdds::dds::DataWriter* status_writer_ = nullptr;
   eprosima::fastdds::dds::DataReader* status_reader_ = nullptr;
   std::vector<Endpoint*> endpoints_;
-  std::vector<Peer> peers_;
-  std::vector<std::string> ignored_;     // second instances that tried to join the running run
   std::function<void()> idle_hook_;
-  std::int64_t logger_step_ = -1;
-  std::int64_t last_done_ = -1;
-  std::int64_t last_step_from_[4] = {-1, -1, -1, -1};
-  bool started_ = false;   // start() succeeded
-  bool finished_ = false;  // the logger announced FINISHED: losing peers is normal now
+  // What this service last announced, said again every quarter lease.
+  std::optional<msg::State> announced_;
+  std::int64_t announced_step_ = -1;
+  std::string announced_message_;
   std::chrono::steady_clock::time_point delivery_deadline_{};
   std::chrono::steady_clock::time_point started_at_;
   std::chrono::steady_clock::duration assert_period_;

@@ -31,7 +31,8 @@ class StepLoop {
 
   // What try_step() did: a step; nothing, waiting for an input sample (its arrival
   // calls try_step again); or nothing, waiting for something the main thread looks
-  // after (the logger's progress, read from the status topic; the pace) until `until`.
+  // after until `until`: the pace, or the flow-control window (the logger's progress,
+  // read from the status topic: a status sample's arrival wakes the main thread).
   struct Progress {
     enum Kind { stepped, waiting_for_input, blocked } kind;
     Clock::time_point until{};
@@ -39,8 +40,10 @@ class StepLoop {
   static Progress stepped() { return {Progress::stepped}; }
   static Progress waiting_for_input() { return {Progress::waiting_for_input}; }
   static Progress blocked_until(Clock::time_point until) { return {Progress::blocked, until}; }
+  static Progress blocked_on_window() { return {Progress::blocked, Clock::now() + kWaitSlice}; }
 
   explicit StepLoop(Session& session);
+  ~StepLoop();
   StepLoop(const StepLoop&) = delete;
   StepLoop& operator=(const StepLoop&) = delete;
 
@@ -79,6 +82,7 @@ class StepLoop {
   const std::function<bool()>* done_ = nullptr;
   bool blocked_ = false;  // the receive thread saw a step blocked: the main thread must look
   std::atomic<bool> arrived_{false};  // a sample arrived since m_'s holder last looked
+  std::atomic<bool> status_arrived_{false};  // a status sample arrived since the main thread last polled
   std::exception_ptr error_;
 };
 
