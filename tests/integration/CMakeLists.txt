@@ -36,11 +36,14 @@ gyrocosim_integration_test(interrupt 129 180)
 gyrocosim_integration_case(packet_loss_10 packet_loss 130 240 10)
 gyrocosim_integration_case(packet_loss_30 packet_loss 131 300 30)
 gyrocosim_integration_test(intruder 132 120)
-gyrocosim_integration_test(other_run 133 120)
 gyrocosim_integration_test(bad_scenarios 134 300)
 gyrocosim_integration_test(bad_samples 135 300)
 gyrocosim_integration_test(singular 136 120)
 gyrocosim_integration_test(exit_watchdog 139 120)
+# Runs sharing a domain, each in its run's partition; malformed Status (domains 180-189).
+gyrocosim_integration_test(multi_run 180 240)
+gyrocosim_integration_test(other_run 181 120)
+gyrocosim_integration_test(malformed_status 182 240)
 # The table checker of the tests above, on damaged tables (no DDS).
 add_test(NAME integration.verify_tables_checker
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/verify_tables_test.sh ${CMAKE_CURRENT_BINARY_DIR}/verify_tables_checker)
