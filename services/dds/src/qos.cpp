@@ -93,4 +93,22 @@ fdds::DataReaderQos status_reader_qos(Participant& participant, double livelines
   return qos;
 }
 
+fdds::DataReaderQos observer_reader_qos(Participant& participant, const std::string& topic) {
+  const char* profile = topic == kStatusTopic ? kStatusReaderProfile : kDataReaderProfile;
+  fdds::DataReaderQos qos;
+  check(participant.subscriber()->get_datareader_qos_from_profile(profile, qos),
+        std::string("reading the QoS profile '") + profile + "' for an observer of topic '" + topic + "'");
+  qos.reliability().kind = fdds::BEST_EFFORT_RELIABILITY_QOS;
+  qos.durability().kind = fdds::VOLATILE_DURABILITY_QOS;
+  qos.history().kind = fdds::KEEP_LAST_HISTORY_QOS;
+  qos.history().depth = kObserverDepth;
+  // Only the latest samples matter to an observer: a small bounded history, preallocated.
+  fdds::ResourceLimitsQosPolicy& limits = qos.resource_limits();
+  limits.max_instances = 1;
+  limits.max_samples = kObserverDepth;
+  limits.max_samples_per_instance = kObserverDepth;
+  limits.allocated_samples = kObserverDepth;
+  return qos;
+}
+
 }  // namespace gyrocosim::dds

@@ -1,0 +1,124 @@
+// gyro-tap: an observer of co-simulation runs. It joins a domain (and a run's partition,
+// or every run's), reads the status and records topics with best-effort readers
+// (dds::observer_reader_qos: no member ever waits for it) and prints what tap.hpp makes of
+// them. It writes nothing. Exits 0 when the run's logger says FINISHED or after
+// --duration, 1 on a usage error or its own failure, 128 + n on signal n.
+#include <unistd.h>
+
+#include <chrono>
+#include <exception>
+#include <iostream>
+#include <thread>
+
+#include <fastdds/dds/subscriber/DataReader.hpp>
+#include <fastdds/dds/subscriber/SampleInfo.hpp>
+
+#include "gyrocosim/dds/error.hpp"
+#include "gyrocosim/dds/exit.hpp"
+#include "gyrocosim/dds/participant.hpp"
+#include "gyrocosim/dds/qos.hpp"
+#include "gyrocosim/dds/session.hpp"
+#include "gyrocosim/dds/topics.hpp"
+#include "tap.hpp"
+
+namespace gyrocosim {
+namespace {
+
+namespace fdds = eprosima::fastdds::dds;
+
+// How often the tap takes what arrived; the readers' histories (kObserverDepth) hold
+// more than arrives meanwhile at full speed.
+constexpr std::chrono::milliseconds kTick{50};
+
+// One best-effort reader of `Msg`, deleted before the participant.
+template <class Msg, class PubSubType>
+class ObserverReader {
+ public:
+  ObserverReader(dds::Participant& participant, const char* topic) : participant_(participant) {
+    fdds::Topic* t = participant.topic(topic, fdds::TypeSupport(new PubSubType()));
+    reader_ = dds::check_created(
+        participant.subscriber()->create_datareader(t, dds::observer_reader_qos(participant, topic), nullptr),
+        std::string("the observer's reader of topic '") + topic + "'");
+  }
+  ~ObserverReader() {
+    if (std::uncaught_exceptions() > 0) dds::arm_exit_watchdog(kExitFailed);  // the teardown is bounded
+    participant_.subscriber()->delete_datareader(reader_);
+  }
+  ObserverReader(const ObserverReader&) = delete;
+  ObserverReader& operator=(const ObserverReader&) = delete;
+
+  // Hands every sample taken, with its writer, to `take`.
+  template <class Take>
+  void drain(const Take& take) {
+    Msg sample;
+    fdds::SampleInfo info;
+    while (reader_->take_next_sample(&sample, &info) == dds::ReturnCode::RETCODE_OK) {
+      if (!info.valid_data) continue;
+      federation::WriterId writer;
+      for (std::size_t i = 0; i < writer.bytes.size(); ++i) writer.bytes[i] = info.publication_handle.value[i];
+      take(sample, writer);
+    }
+  }
+
+ private:
+  dds::Participant& participant_;
+  fdds::DataReader* reader_ = nullptr;
+};
+
+std::string instance_name() {
+  char host[64] = "?";
+  gethostname(host, sizeof host - 1);
+  return "gyro-tap@" + std::string(host) + ":" + std::to_string(getpid());
+}
+
+int watch(const tap::Options& options) {
+  dds::load_profiles(options.profile);
+  const std::string partition = options.run_id ? dds::run_partition(*options.run_id) : dds::kAnyRunPartition;
+  dds::Participant participant(options.domain, instance_name(), partition);
+  ObserverReader<msg::Status, msg::StatusPubSubType> status(participant, dds::kStatusTopic);
+  ObserverReader<msg::RecordBatch, msg::RecordBatchPubSubType> records(participant, dds::TopicTraits<msg::RecordBatch>::name);
+  tap::Tap tap(options, std::cout, std::cerr);
+  const auto start = std::chrono::steady_clock::now();
+  for (;;) {
+    std::this_thread::sleep_for(kTick);
+    const double now = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    status.drain([&](const msg::Status& s, const federation::WriterId& w) { tap.on_status(s, w, now); });
+    records.drain([&](const msg::RecordBatch& b, const federation::WriterId& w) { tap.on_records(b, w, now); });
+    tap.tick(now);
+    int code = -1;
+    if (tap.finished() || (options.duration_s > 0 && now >= options.duration_s)) code = kExitOk;
+    if (const int sig = dds::pending_signal()) code = kExitSignalBase + sig;
+    if (code >= 0) {
+      dds::arm_exit_watchdog(code);  // the teardown below is bounded like the services'
+      return code;
+    }
+  }
+}
+
+int tap_main(int argc, char** argv) {
+  dds::name_exit_watchdog("gyro-tap");
+  tap::Options options;
+  try {
+    options = tap::parse_options(argc, argv);
+  } catch (const std::invalid_argument& e) {
+    std::cerr << "gyro-tap: " << e.what() << "\n" << tap::usage() << "\n";
+    return kExitUsage;
+  }
+  if (options.help) {
+    std::cout << tap::usage() << "\n";
+    return kExitOk;
+  }
+  dds::install_signal_handlers();
+  try {
+    return watch(options);
+  } catch (const std::exception& e) {
+    dds::arm_exit_watchdog(kExitFailed);
+    std::cerr << "gyro-tap: " << e.what() << "\n";
+    return kExitFailed;
+  }
+}
+
+}  // namespace
+}  // namespace gyrocosim
+
+int main(int argc, char** argv) { return gyrocosim::tap_main(argc, argv); }
