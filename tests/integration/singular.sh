@@ -3,7 +3,8 @@
 # ends the run with a clear error, never a NaN in the files: gyro-sim exits 1 naming the
 # guard, its summary says failed; distributed, the plant exits 1 with the same error, the
 # others stop because of it (exit 2), and the logger's rows are valid, finite and
-# gyro-sim's rows. (deploy/run.sh on the first case: run_script.sh.)
+# gyro-sim's rows, its summary.json gyro-sim's but for the mode, error and times.
+# (deploy/run.sh on the first case: run_script.sh.)
 source "$(dirname "${BASH_SOURCE[0]}")/lib.sh"
 
 # scenario|the guard's message (an ERE; the value at which it fired is whatever gyro-sim
@@ -38,5 +39,16 @@ for c in "${cases[@]}"; do
   for f in truth measurements torques vehicle; do
     cmp "$out/$f.csv" "$local_dir/$f.csv" || fail "$name: $f.csv differs from gyro-sim's"
   done
+  # And summary.json says the same from both: the rows written, the time reached, alpha.
+  python3 - "$local_dir/summary.json" "$out/summary.json" > "$WORK/$name-summaries.log" 2>&1 <<'PY' ||
+import json, sys
+sim, logger = (json.load(open(path)) for path in sys.argv[1:])
+keys = ["status", "steps", "rows", "last_step", "simulated_s", "samples_per_topic", "max_abs_alpha_deg",
+        "final_alpha_deg", "t_1e_s", "t_1pct_settle_s"]
+differ = [f"{k}: gyro-sim {sim[k]!r}, logger {logger[k]!r}" for k in keys if sim[k] != logger[k]]
+assert not differ, "; ".join(differ)
+assert 0 < sim["rows"] < sim["steps"] + 1, f"rows {sim['rows']} of a run that failed mid-way"
+PY
+    fail "$name: the summaries differ: $(cat "$WORK/$name-summaries.log")"
   echo "$name: $(grep -m 1 -F "$expected" "$out/logs/plant.log")"
 done

@@ -13,8 +13,9 @@ consecutive from 0; and the file is a prefix of the reference run's file, byte f
 --common-prefix: the reference may also be the shorter one (a reference run that failed
 too): the shorter file must be a prefix of the longer.
 --status S: summary.json exists with that status, its last_step is the last step of every
-table and samples_per_topic["records"] equals each table's number of rows (every record
-the logger received is on disk: one record holds a step's row of each table).
+table, its rows their number of rows and its simulated_s their last t, and
+samples_per_topic["records"] equals each table's number of rows (every record the logger
+received is on disk: one record holds a step's row of each table).
 """
 import argparse
 import json
@@ -49,6 +50,12 @@ def check_table(path, reference_path, common_prefix=False):
     return len(lines) - 1
 
 
+def last_time(path):
+    """t of the table's last row (0 with no row): the simulated time the run reached."""
+    lines = open(path).read().split("\n")[1:-1]
+    return float(lines[-1].split(",")[1]) if lines else 0.0
+
+
 def main():
     parser = argparse.ArgumentParser()
     parser.add_argument("run_dir")
@@ -77,6 +84,11 @@ def main():
                     f"{name}: {rows[name]} rows on disk but the logger received {samples['records']} records"
             assert summary["last_step"] == min(rows.values()) - 1, \
                 f"summary.json: last_step {summary['last_step']}, but the tables end at {min(rows.values()) - 1}"
+            assert summary["rows"] == min(rows.values()), \
+                f"summary.json: rows {summary['rows']}, but the tables have {min(rows.values())}"
+            last_t = last_time(os.path.join(args.run_dir, "truth.csv"))
+            assert summary["simulated_s"] == last_t, \
+                f"summary.json: simulated_s {summary['simulated_s']}, but the tables end at t = {last_t}"
     except (AssertionError, ValueError, OSError, KeyError) as e:
         print(f"verify_tables: {e}", file=sys.stderr)
         return 1

@@ -28,11 +28,16 @@ d="$(case_dir good)"
 verify "$d" "$work/ref" --min-rows 2 || fail "a valid prefix was refused"
 verify "$d" "$work/ref" --complete && fail "--complete accepted 2 of 3 rows"
 verify "$d" "$work/ref" --min-rows 3 && fail "--min-rows 3 accepted 2 rows"
-echo '{"status": "failed", "last_step": 1, "samples_per_topic": {"records": 2}}' > "$d/summary.json"
+summary() { echo "{\"status\": \"failed\", \"last_step\": $1, \"rows\": $2, \"simulated_s\": $3, \"samples_per_topic\": {\"records\": $4}}" > "$d/summary.json"; }
+summary 1 2 0.1 2
 verify "$d" "$work/ref" --status failed || fail "a matching summary was refused"
 verify "$d" "$work/ref" --status completed && fail "the wrong status was accepted"
-echo '{"status": "failed", "last_step": 1, "samples_per_topic": {"records": 3}}' > "$d/summary.json"
+summary 1 2 0.1 3
 verify "$d" "$work/ref" --status failed && fail "a sample received but not on disk was accepted"
+summary 1 3 0.1 2
+verify "$d" "$work/ref" --status failed && fail "rows 3 accepted for 2 rows on disk"
+summary 1 2 0.2 2
+verify "$d" "$work/ref" --status failed && fail "simulated_s 0.2 accepted for tables that end at t = 0.1"
 
 d="$(case_dir torn)"; printf '2,0.2000' >> "$d/truth.csv"
 verify "$d" "$work/ref" && fail "a torn last row was accepted"

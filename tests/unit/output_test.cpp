@@ -7,6 +7,8 @@
 #include <fstream>
 #include <sstream>
 
+#include "gyrocosim/config/json.hpp"
+#include "gyrocosim/config/scenario.hpp"
 #include "gyrocosim/output/csv_writer.hpp"
 #include "gyrocosim/output/run_directory.hpp"
 
@@ -109,4 +111,40 @@ TEST(AlphaStats, NullWhereTheyDoNotApply) {
   growing.add(1, 2e-3);
   EXPECT_FALSE(growing.stats().t_1e_s.has_value());
   EXPECT_FALSE(growing.stats().t_1pct_settle_s.has_value());
+}
+
+// summary.json's rows and simulated time come from the last step on disk, whoever writes
+// it (gyro-sim, or the logger after a failure): not from the run's length.
+TEST(Summary, RowsAndTimeReachedAreWhatIsOnDisk) {
+  const auto scenario = gyrocosim::config::parse_scenario(
+      "name: summary\n"
+      "gyrosphere: {model: two_rotor, B: 0.70710678118654752, epsilon_deg: 45, kappa: 0.0016,\n"
+      "             initial: {alpha_deg: 1.0, beta_deg: 0, gamma_deg: 0, delta_deg: 0}}\n"
+      "correction: {law: roitenberg1965, K: 3.6, mu: 0.005, sigma: 0.04}\n"
+      "vehicle: {start: {lat_deg: 60, lon_deg: 0}, legs: [{duration: 60, speed: 250, course_deg: 10}]}\n"
+      "cosim: {dt: 0.1, duration: 60}\n",
+      "summary.yaml");
+  gyrocosim::output::RunSummary s;
+  s.steps = scenario.cosim.steps;
+  s.wall_s = 2.0;
+  auto has = [&](const std::string& field) {
+    const std::string json = gyrocosim::output::summary_json(scenario, s);
+    return json.find("\n  " + field + ",") != std::string::npos;
+  };
+  s.status = "failed";
+  s.last_step = 41;
+  EXPECT_EQ(s.rows(), 42);
+  EXPECT_TRUE(has("\"steps\": 600"));
+  EXPECT_TRUE(has("\"rows\": 42"));
+  EXPECT_TRUE(has("\"last_step\": 41"));
+  using gyrocosim::config::json_number;
+  EXPECT_TRUE(has("\"simulated_s\": " + json_number(4.1)));
+  EXPECT_TRUE(has("\"real_time_factor\": " + json_number(4.1 / 2.0)));
+  s.last_step = -1;  // failed before any row
+  EXPECT_TRUE(has("\"rows\": 0"));
+  EXPECT_TRUE(has("\"simulated_s\": 0"));
+  s.status = "completed";
+  s.last_step = 600;
+  EXPECT_TRUE(has("\"rows\": 601"));
+  EXPECT_TRUE(has("\"simulated_s\": 60"));
 }

@@ -1,9 +1,11 @@
+#include <algorithm>
 #include <cmath>
 #include <fstream>
 #include <sstream>
 #include <stdexcept>
 
 #include "gyrocosim/config/json.hpp"
+#include "gyrocosim/model/time.hpp"
 #include "gyrocosim/output/run_directory.hpp"
 
 namespace gyrocosim::output {
@@ -42,7 +44,9 @@ AlphaStats AlphaTracker::stats() const {
   return s;
 }
 
-void write_summary(const std::string& dir, const config::Scenario& scenario, const RunSummary& r) {
+double RunSummary::simulated_s(std::int64_t dt_ns) const { return model::step_time_s(std::max<std::int64_t>(last_step, 0), dt_ns); }
+
+std::string summary_json(const config::Scenario& scenario, const RunSummary& r) {
   using config::json_number;
   using config::json_quote;
   std::ostringstream o;
@@ -50,9 +54,10 @@ void write_summary(const std::string& dir, const config::Scenario& scenario, con
     << ",\n  \"version\": " << json_quote(program_version()) << ",\n  \"mode\": " << json_quote(r.mode)
     << ",\n  \"status\": " << json_quote(r.status);
   o << ",\n  \"error\": " << (r.error.empty() ? "null" : json_quote(r.error));
-  o << ",\n  \"steps\": " << r.steps << ",\n  \"rows\": " << r.steps + 1 << ",\n  \"last_step\": " << r.last_step
-    << ",\n  \"simulated_s\": " << json_number(r.simulated_s) << ",\n  \"wall_s\": " << json_number(r.wall_s)
-    << ",\n  \"real_time_factor\": " << json_number(r.wall_s > 0.0 ? r.simulated_s / r.wall_s : NAN);
+  const double simulated_s = r.simulated_s(scenario.cosim.dt_ns);
+  o << ",\n  \"steps\": " << r.steps << ",\n  \"rows\": " << r.rows() << ",\n  \"last_step\": " << r.last_step
+    << ",\n  \"simulated_s\": " << json_number(simulated_s) << ",\n  \"wall_s\": " << json_number(r.wall_s)
+    << ",\n  \"real_time_factor\": " << json_number(r.wall_s > 0.0 ? simulated_s / r.wall_s : NAN);
   o << ",\n  \"samples_per_topic\": {";
   bool first = true;
   for (const auto& kv : r.samples_per_topic) {
@@ -66,13 +71,17 @@ void write_summary(const std::string& dir, const config::Scenario& scenario, con
     << ",\n  \"t_1pct_settle_s\": " << json_number(r.alpha.t_1pct_settle_s);
   o << ",\n  \"configuration\": " << config::resolved_json(scenario) << ",\n  \"scenario_yaml\": "
     << json_quote(scenario.yaml_text) << "\n}\n";
+  return o.str();
+}
 
+void write_summary(const std::string& dir, const config::Scenario& scenario, const RunSummary& r) {
+  const std::string text = summary_json(scenario, r);
   // Write beside, then rename: a reader never sees a half-written summary.
   const std::string path = dir + "/summary.json";
   const std::string tmp = path + ".tmp";
   {
     std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
-    out << o.str();
+    out << text;
     out.flush();
     if (!out) throw std::runtime_error(tmp + ": cannot write the summary");
   }

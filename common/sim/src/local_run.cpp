@@ -27,7 +27,6 @@ output::RunSummary run_local(const config::Scenario& scenario, const std::string
   summary.steps = scenario.cosim.steps;
   const std::int64_t n = scenario.cosim.steps;
   const std::int64_t dt_ns = scenario.cosim.dt_ns;
-  std::int64_t written = 0;
 
   try {
     for (std::int64_t k = 0; k <= n; ++k) {
@@ -44,7 +43,6 @@ output::RunSummary run_local(const config::Scenario& scenario, const std::string
       tables.torques(k, t, tq);
       tables.vehicle(k, t, veh);
       alpha.add(t, x.alpha);
-      written = k + 1;
       summary.last_step = k;
       // Zero-order hold: the torques computed at t_k act over [t_k, t_k + dt).
       if (k < n) plant->advance(veh, tq, scenario.cosim.dt);
@@ -54,8 +52,7 @@ output::RunSummary run_local(const config::Scenario& scenario, const std::string
     summary.error = e.what();
   }
   tables.close();
-  summary.samples_per_topic["records"] = written;  // as the distributed logger counts: one per step
-  summary.simulated_s = model::step_time_s(summary.last_step < 0 ? 0 : summary.last_step, dt_ns);
+  summary.samples_per_topic["records"] = summary.rows();  // as the distributed logger counts: one per step
   summary.alpha = alpha.stats();
   summary.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count();
   output::write_summary(out_dir, scenario, summary);

@@ -51,18 +51,27 @@ class AlphaTracker {
   bool above_1pct_ = false;         // the latest sample was at or above 1% |alpha_0|
 };
 
+// What summary.json says. gyro-sim and the logger fill in the same fields the same way,
+// so that the two say the same thing after a failure too: what was written and reached
+// comes from last_step alone.
 struct RunSummary {
   std::string status = "completed";  // completed | interrupted | failed
   std::string error;                 // empty unless failed
   std::string mode;                  // "local" (gyro-sim) or "distributed"
-  std::int64_t steps = 0;            // communication steps (rows = steps + 1)
-  double simulated_s = 0.0;
+  std::int64_t steps = 0;            // the run's last step N (cosim.steps)
   double wall_s = 0.0;
   std::map<std::string, std::int64_t> samples_per_topic;
   AlphaStats alpha;
   std::int64_t last_step = -1;       // last step with every table row on disk
+
+  // The rows written to each table: steps 0..last_step.
+  std::int64_t rows() const { return last_step + 1; }
+  // The simulated time reached: t of the last step on disk (0 before any).
+  double simulated_s(std::int64_t dt_ns) const;
 };
 
+// summary.json's text (dt_ns and the rest of the configuration from `scenario`).
+std::string summary_json(const config::Scenario& scenario, const RunSummary& summary);
 void write_summary(const std::string& dir, const config::Scenario& scenario, const RunSummary& summary);
 
 // PNG plots of alpha..delta and the torques against time, with gnuplot. Returns false
