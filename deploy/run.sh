@@ -55,8 +55,8 @@ fi
 # After a failure the others stop by themselves once they see it: at once when the failed
 # service said so, within cosim.liveliness_timeout when it was killed or hung. run.sh
 # waits that long (plus a margin) before it stops them itself.
-lease="$(sed -n 's/.*liveliness timeout \([0-9.e+-]*\) s).*/\1/p' <<< "$check")"
-[ -n "$lease" ] || die "could not read cosim.liveliness_timeout from: $check"
+lease="$("${GYROCOSIM_BIN_DIR:-$repo/build/bin}/gyro-sim" "$scenario" --print-lease)" ||
+  die "gyro-sim could not read cosim.liveliness_timeout from $scenario"
 grace_ticks="$(python3 -c "import math,sys; print(math.ceil((float(sys.argv[1]) + 3.0) * 10))" "$lease")"
 
 if [ -z "$out" ]; then

@@ -1,5 +1,8 @@
 // gyro-sim: the co-simulation in one process, without DDS. The reference for the
 // distributed run (same files, bit for bit) and the performance baseline.
+//   gyro-sim SCENARIO.yaml --out DIR [--plots]
+//   gyro-sim SCENARIO.yaml --print-lease   (cosim.liveliness_timeout in seconds, for
+//                                           deploy/run.sh: the file is parsed only here)
 #include <cstdio>
 #include <cstring>
 #include <iostream>
@@ -13,14 +16,15 @@
 
 namespace {
 int usage(const char* why) {
-  std::cerr << "gyro-sim: " << why << "\nusage: gyro-sim SCENARIO.yaml --out DIR [--plots]\n";
+  std::cerr << "gyro-sim: " << why << "\nusage: gyro-sim SCENARIO.yaml --out DIR [--plots]\n"
+            << "       gyro-sim SCENARIO.yaml --print-lease   (print cosim.liveliness_timeout [s] and exit)\n";
   return gyrocosim::kExitUsage;
 }
 }  // namespace
 
 int main(int argc, char** argv) {
   std::string scenario_path, out_dir;
-  bool plots = false;
+  bool plots = false, print_lease = false;
   for (int i = 1; i < argc; ++i) {
     const std::string arg = argv[i];
     if (arg == "--out") {
@@ -28,6 +32,8 @@ int main(int argc, char** argv) {
       out_dir = argv[++i];
     } else if (arg == "--plots") {
       plots = true;
+    } else if (arg == "--print-lease") {
+      print_lease = true;
     } else if (arg == "-h" || arg == "--help") {
       return usage("help");
     } else if (!arg.empty() && arg[0] == '-') {
@@ -39,9 +45,13 @@ int main(int argc, char** argv) {
     }
   }
   if (scenario_path.empty()) return usage("missing SCENARIO.yaml");
-  if (out_dir.empty()) return usage("missing --out DIR");
+  if (out_dir.empty() && !print_lease) return usage("missing --out DIR");
   try {
     const auto scenario = gyrocosim::config::load_scenario(scenario_path);
+    if (print_lease) {
+      std::printf("%.17g\n", scenario.cosim.liveliness_timeout);
+      return gyrocosim::kExitOk;
+    }
     const auto summary = gyrocosim::sim::run_local(scenario, out_dir);
     if (plots) gyrocosim::output::make_plots(out_dir);
     std::printf("gyro-sim: %s: %lld steps, %.3f s simulated in %.3f s wall (%.0f steps/s); max |alpha| %.6g deg, final alpha %.6g deg\n",
