@@ -8,7 +8,7 @@ foreach(src ${unit_sources})
   add_executable(${name} ${src})
   target_compile_options(${name} PRIVATE ${GYROCOSIM_WARNINGS})
   target_link_libraries(${name} PRIVATE gyrocosim::model gyrocosim::config gyrocosim::laws
-                        gyrocosim::trajectory gyrocosim::stability gyrocosim::output gyrocosim::sim
+                        gyrocosim::trajectory gyrocosim::stability gyrocosim::output gyrocosim::sim gyrocosim::federation
                         GTest::gtest GTest::gtest_main)
   target_compile_definitions(${name} PRIVATE GYROCOSIM_SOURCE_DIR="${CMAKE_SOURCE_DIR}"
                              GYROCOSIM_BINARY_DIR="${CMAKE_BINARY_DIR}")
