@@ -12,6 +12,7 @@ set -euo pipefail
 here="$(cd "$(dirname "${BASH_SOURCE[0]}")" && pwd)"
 repo="$(cd "$here/.." && pwd)"
 source "$here/launch/shm.sh"
+source "$here/launch/proc.sh"   # exited
 source "$here/launch/roles.sh"
 services=("${GYROCOSIM_ROLES[@]}")
 
@@ -75,14 +76,6 @@ track="$logs/shm-files"
 pids=()
 codes=()
 stopped_by_us=()
-# A process has exited when it is gone or a zombie (field 3 of /proc/PID/stat; bash
-# builtins only: this runs every tick and must not steal CPU from the services).
-exited() {
-  local stat
-  { read -r stat < "/proc/$1/stat"; } 2>/dev/null || return 0
-  stat="${stat##*) }"
-  [ "${stat%% *}" = Z ]
-}
 # The indices of the services still running.
 alive() {
   local i

@@ -17,7 +17,6 @@ SCENARIOS="$TESTS/scenarios"
 LAUNCH="$REPO/deploy/launch"
 export GYROCOSIM_BIN_DIR="$BIN"
 export GYROCOSIM_PROFILE=local
-source "$LAUNCH/shm.sh"
 source "$LAUNCH/roles.sh"
 
 rm -rf "$WORK"
@@ -27,54 +26,15 @@ SHM_TRACK="$WORK/shm-files"
 ALL_PIDS=()      # every process this test started
 declare -A PID   # service -> pid of the current run
 declare -A CODE  # service -> exit code of the current run
-
-fail() {
-  echo "FAIL: $*" >&2
-  exit 1
-}
-
-exited() { [ ! -e "/proc/$1" ] || [ "$(awk '{print $3}' "/proc/$1/stat" 2>/dev/null)" = Z ]; }
+CLEANUP=()       # commands run on exit, last first
 
 # The services running on this test's domain, also those deploy/run.sh started.
 on_domain() {
   pgrep -f -- "/gyro-[a-z-]+ .*--domain $DOMAIN( |\$)" || true
 }
 
-# On exit: stop what still runs, then check that nothing of this test is left.
-finish() {
-  local status=$? p left=() t
-  for p in "${ALL_PIDS[@]}" $(on_domain); do exited "$p" || left+=("$p"); done
-  if [ ${#left[@]} -gt 0 ]; then
-    kill -TERM "${left[@]}" 2>/dev/null || true
-    for t in $(seq 50); do
-      local any=0
-      for p in "${left[@]}"; do exited "$p" || any=1; done
-      [ "$any" = 0 ] && break
-      sleep 0.1
-    done
-    kill -KILL "${left[@]}" 2>/dev/null || true
-  fi
-  for p in "${ALL_PIDS[@]}"; do wait "$p" 2>/dev/null || true; done
-  for t in $(seq 50); do [ -z "$(on_domain)" ] && break; sleep 0.1; done
-  # Only now, with every process of this test gone: a file nobody maps is a leftover.
-  local files
-  files="$(shm_leftovers "$SHM_TRACK" "$DOMAIN")"
-  if [ -n "$files" ]; then
-    echo "FAIL: Fast DDS shared-memory files left behind:" $files >&2
-    rm -f $files
-    status=1
-  fi
-  if [ ${#left[@]} -gt 0 ] && [ "$status" -eq 0 ]; then
-    echo "FAIL: processes still running at the end: ${left[*]}" >&2
-    status=1
-  fi
-  [ "$status" -eq 0 ] && echo "PASS: $(basename "$0")"
-  exit "$status"
-}
-trap finish EXIT
-trap 'exit 130' INT TERM
-
-new_run_id() { od -An -N8 -tu8 /dev/urandom | tr -d ' '; }
+# fail, exited, new_run_id, same_tables, and the check on exit (finish).
+source "$REPO/tests/lib/common.sh"
 
 # start SERVICE LOG ARGS...: one service through its launch script, in the background.
 start() {
@@ -153,15 +113,6 @@ distributed() {
       tail -n 20 "$out"/logs/*.log >&2
       fail "$s exited with ${CODE[$s]} (order: $order)"
     fi
-  done
-}
-
-# same_tables DIR_A DIR_B: the four CSV files are identical, byte for byte.
-same_tables() {
-  local f
-  for f in truth.csv measurements.csv torques.csv vehicle.csv; do
-    [ -s "$1/$f" ] || fail "$1/$f is missing or empty"
-    cmp "$1/$f" "$2/$f" || fail "$f differs between $1 and $2"
   done
 }
 

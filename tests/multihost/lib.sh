@@ -16,7 +16,6 @@ LAUNCH="$REPO/deploy/launch"
 SCENARIO="${GYROCOSIM_TEST_SCENARIO:-$HERE/scenarios/cross_hosts.yaml}"
 TESTS_BIN="$(cd "$BIN/.." && pwd)/tests"      # gyro-intruder
 export GYROCOSIM_BIN_DIR="$BIN"
-source "$LAUNCH/shm.sh"
 
 rm -rf "$WORK"
 mkdir -p "$WORK"
@@ -28,13 +27,6 @@ ALL_PIDS=()     # every process this test started
 declare -A PID  # name -> pid
 declare -A CODE # name -> exit code (after wait_for)
 CLEANUP=()      # commands run on exit, last first
-
-fail() {
-  echo "FAIL: $*" >&2
-  exit 1
-}
-
-exited() { [ ! -e "/proc/$1" ] || [ "$(awk '{print $3}' "/proc/$1/stat" 2>/dev/null)" = Z ]; }
 
 # The gyrocosim programs and intruders running on this test's domain (also any that a
 # crashed launcher left), found by their command line (one python3, not a process per
@@ -53,44 +45,8 @@ for pid in filter(str.isdigit, os.listdir("/proc")):
 PY
 }
 
-stop_pids() {
-  local p t left=()
-  for p in "$@"; do exited "$p" || left+=("$p"); done
-  [ ${#left[@]} -eq 0 ] && return 0
-  kill -TERM "${left[@]}" 2>/dev/null || true
-  for t in $(seq 50); do
-    local any=0
-    for p in "${left[@]}"; do exited "$p" || any=1; done
-    [ "$any" = 0 ] && return 0
-    sleep 0.1
-  done
-  kill -KILL "${left[@]}" 2>/dev/null || true
-}
-
-finish() {
-  local status=$? p left=() i files
-  for p in "${ALL_PIDS[@]}" $(on_domain); do exited "$p" || left+=("$p"); done
-  stop_pids "${left[@]}"
-  for p in "${ALL_PIDS[@]}"; do wait "$p" 2>/dev/null || true; done
-  for ((i = ${#CLEANUP[@]} - 1; i >= 0; i--)); do eval "${CLEANUP[$i]}" || status=1; done
-  for i in $(seq 50); do [ -z "$(on_domain)" ] && break; sleep 0.1; done
-  files="$(shm_leftovers "$SHM_TRACK" "$DOMAIN")"
-  if [ -n "$files" ]; then
-    echo "FAIL: Fast DDS shared-memory files left behind:" $files >&2
-    rm -f $files
-    status=1
-  fi
-  if [ ${#left[@]} -gt 0 ] && [ "$status" -eq 0 ]; then
-    echo "FAIL: processes still running at the end: ${left[*]}" >&2
-    status=1
-  fi
-  [ "$status" -eq 0 ] && echo "PASS: $(basename "$0")"
-  exit "$status"
-}
-trap finish EXIT
-trap 'exit 130' INT TERM
-
-new_run_id() { od -An -N8 -tu8 /dev/urandom | tr -d ' '; }
+# fail, exited, stop_pids, new_run_id, same_tables, and the check on exit (finish).
+source "$REPO/tests/lib/common.sh"
 
 # start NAME LOG COMMAND...: in the background; its pid in PID[NAME].
 start() {
@@ -133,15 +89,6 @@ wait_for() {
 # reference OUT_DIR: the single-process gyro-sim run of SCENARIO, the bit-exact reference.
 reference() {
   "$BIN/gyro-sim" "$SCENARIO" --out "$1" > "$1.log" 2>&1 || fail "gyro-sim failed: $(cat "$1.log")"
-}
-
-# same_tables DIR_A DIR_B: the four CSV files are identical, byte for byte.
-same_tables() {
-  local f
-  for f in truth.csv measurements.csv torques.csv vehicle.csv; do
-    [ -s "$1/$f" ] || fail "$1/$f is missing or empty"
-    cmp "$1/$f" "$2/$f" || fail "$f differs between $1 and $2"
-  done
 }
 
 # completed DIR: summary.json says the run completed and the logger received every step's record.
