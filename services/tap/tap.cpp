@@ -1,5 +1,6 @@
 #include "tap.hpp"
 
+#include <algorithm>
 #include <cctype>
 #include <cmath>
 #include <cstdarg>
@@ -223,10 +224,8 @@ void Tap::on_status(const msg::Status& sample, const federation::WriterId& write
   member->status = s;
   member->heard_s = now_s;
   if (options_.status_topic) print_status(s, now_s);
-  if (options_.run_id && s.role == Role::logger && s.state == State::finished && !finished_) {
-    finished_ = true;
-    if (!options_.status_topic) report(s.run_id, *run, run->latest, now_s);
-  }
+  // The final report waits for tick(): the last records may be taken after this sample.
+  if (options_.run_id && s.role == Role::logger && s.state == State::finished) finish_pending_ = !finished_;
 }
 
 std::string Tap::check_records(const msg::RecordBatch& batch, const Run& run) const {
@@ -287,7 +286,14 @@ void Tap::on_records(const msg::RecordBatch& batch, const federation::WriterId& 
 }
 
 void Tap::tick(double now_s) {
-  if (now_s < next_report_s_) return;
+  if (finish_pending_) {
+    finish_pending_ = false;
+    finished_ = true;
+    Run* run = run_for(*options_.run_id, false);
+    if (!options_.status_topic) report(*options_.run_id, *run, run->latest, now_s);
+    return;
+  }
+  if (now_s < next_report_s_ || finished_) return;
   while (next_report_s_ <= now_s) next_report_s_ += 1.0;
   for (auto& [id, run] : runs_) {
     if (run.latest.step < 0) continue;
@@ -297,7 +303,7 @@ void Tap::tick(double now_s) {
     run.rate_wall_s = now_s;
     run.rate_t_s = run.latest.t_s;
   }
-  if (options_.status_topic || finished_) return;
+  if (options_.status_topic) return;
   if (!options_.run_id) return list(now_s);
   if (options_.every > 0) return;
   Run* run = run_for(*options_.run_id, false);
@@ -386,7 +392,12 @@ void Tap::list(double now_s) {
   for (const auto& [id, run] : runs_) {
     bool alive = false;
     std::string states;
-    for (const Member& m : run.members) {
+    std::vector<const Member*> by_role;
+    for (const Member& m : run.members) by_role.push_back(&m);
+    std::stable_sort(by_role.begin(), by_role.end(),
+                     [](const Member* a, const Member* b) { return a->status.role < b->status.role; });
+    for (const Member* member : by_role) {
+      const Member& m = *member;
       alive = alive || now_s - m.heard_s <= kGoneAfter_s;
       states += (states.empty() ? "" : options_.csv ? ";" : ", ");
       states += std::string(federation::role_name(m.status.role)) + (options_.csv ? ":" : " ") +

@@ -43,7 +43,8 @@ class Tap {
   void on_records(const msg::RecordBatch& batch, const federation::WriterId& writer, double now_s);
   // Called often (every few tens of ms): prints what is due.
   void tick(double now_s);
-  // The logger of the run watched (--run-id) said FINISHED; the last report is printed.
+  // The logger of the run watched (--run-id) said FINISHED, and the tick after it printed
+  // the last report.
   bool finished() const { return finished_; }
   // Bad samples ignored so far (each sender reported once).
   std::uint64_t bad_samples() const { return bad_samples_; }
@@ -89,6 +90,7 @@ class Tap {
   std::uint64_t bad_samples_ = 0;
   double next_report_s_ = 1.0;
   bool header_done_ = false;
+  bool finish_pending_ = false;  // FINISHED seen: the next tick prints the last report
   bool finished_ = false;
 };
 

@@ -202,10 +202,13 @@ TEST_F(TapTest, EveryNStepsReportsEachMultipleWithItsOwnAngles) {
 TEST_F(TapTest, LoggerFinishedEndsTheWatchWithAFinalReport) {
   Tap tap(options(), out, err);
   members(tap, 0.1);
-  tap.on_records(batch(990, 11), writer(2, 7), 0.2);
-  EXPECT_FALSE(tap.finished());
+  tap.on_records(batch(980, 10), writer(2, 7), 0.2);
   tap.on_status(status(msg::ROLE_LOGGER, msg::STATE_FINISHED, kSteps, "gyro-logger@h:4"), writer(4), 0.3);
+  tap.on_records(batch(990, 11), writer(2, 7), 0.3);  // taken after FINISHED, in the same tick
+  EXPECT_FALSE(tap.finished());
+  tap.tick(0.3);
   EXPECT_TRUE(tap.finished());
+  tap.tick(1.0);  // nothing after the last report
   const auto rows = lines(out.str());
   ASSERT_EQ(rows.size(), 2u) << out.str();
   const auto f = fields(rows[1]);
@@ -335,8 +338,8 @@ TEST_F(TapTest, WithoutARunIdListsTheRunsOnTheDomain) {
   Options o;
   o.domain = 7;
   Tap tap(o, out, err);
-  tap.on_status(status(msg::ROLE_PLANT, msg::STATE_RUNNING, 20, "gyro-plant@h:2"), writer(2), 0.1);
   tap.on_status(status(msg::ROLE_LOGGER, msg::STATE_RUNNING, 0, "gyro-logger@h:4"), writer(4), 0.1);
+  tap.on_status(status(msg::ROLE_PLANT, msg::STATE_RUNNING, 20, "gyro-plant@h:2"), writer(2), 0.1);  // listed first
   tap.on_status(status(msg::ROLE_LOGGER, msg::STATE_READY, -1, "gyro-logger@h:5", 0x99, 50), writer(5), 0.1);
   tap.on_records(batch(32, 1), writer(2, 7), 0.2);
   tap.tick(1.0);

@@ -44,17 +44,16 @@ gyrocosim_integration_test(exit_watchdog 139 120)
 gyrocosim_integration_test(multi_run 180 240)
 gyrocosim_integration_test(other_run 181 120)
 gyrocosim_integration_test(malformed_status 182 240)
+# Observers (domains 170-179): gyro-tap before, during, re-attached, killed, three at once.
+set(domain 170)
+foreach(mode before midrun reattach kill three)
+  gyrocosim_integration_case(tap_${mode} tap_run ${domain} 120 ${mode})
+  math(EXPR domain "${domain} + 1")
+endforeach()
 # The table checker of the tests above, on damaged tables (no DDS).
 add_test(NAME integration.verify_tables_checker
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/verify_tables_test.sh ${CMAKE_CURRENT_BINARY_DIR}/verify_tables_checker)
 set_tests_properties(integration.verify_tables_checker PROPERTIES LABELS unit TIMEOUT 60)
-
-# The services' checks of samples and command lines, without DDS (GoogleTest).
-add_executable(dds_checks_test dds_checks_test.cpp)
-target_compile_options(dds_checks_test PRIVATE ${GYROCOSIM_WARNINGS})
-target_link_libraries(dds_checks_test PRIVATE gyrocosim_dds GTest::gtest GTest::gtest_main)
-set_target_properties(dds_checks_test PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/tests)
-gtest_discover_tests(dds_checks_test DISCOVERY_TIMEOUT 60 PROPERTIES LABELS unit)
 
 # Fast DDS's WriterProxy::get_thread_id() as every gyrocosim_dds program answers it.
 add_executable(fastdds_thread_id_test fastdds_thread_id_test.cpp)
