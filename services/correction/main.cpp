@@ -20,7 +20,7 @@ void run(dds::ServiceContext& context) {
   dds::StepLoop loop(session);  // before the endpoints: outlives them
   dds::BatchReader<msg::InstrumentsBatch> instruments(session);
   dds::Reader<msg::Measurement> measurements(session);
-  dds::Writer<msg::Torques> torques(session, 1);  // plant
+  dds::Writer<msg::Torques> torques(session, msg::ROLE_PLANT);
 
   session.start();
   const std::int64_t last = scenario.cosim.steps;

@@ -35,8 +35,8 @@ void run(dds::ServiceContext& context) {
   dds::StepLoop loop(session);  // before the endpoints: outlives them
   dds::BatchReader<msg::VehicleBatch> vehicle(session);
   dds::Reader<msg::Torques> torques(session);
-  dds::Writer<msg::Measurement> measurements(session, 1);  // correction
-  dds::BatchWriter<msg::RecordBatch> records(session, 1);  // logger
+  dds::Writer<msg::Measurement> measurements(session, msg::ROLE_CORRECTION);
+  dds::BatchWriter<msg::RecordBatch> records(session, msg::ROLE_LOGGER);
   const dds::Pacer pacer(scenario.cosim.pace, session);
   const std::unique_ptr<dds::StepTimes> step_times = dds::StepTimes::from_environment();  // bench only
 

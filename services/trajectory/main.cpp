@@ -13,8 +13,8 @@ void run(dds::ServiceContext& context) {
   const config::Scenario& scenario = context.scenario;
   dds::Session& session = context.session;
   const trajectory::Trajectory path(scenario);
-  dds::BatchWriter<msg::VehicleBatch> vehicle(session, 1);          // plant
-  dds::BatchWriter<msg::InstrumentsBatch> instruments(session, 1);  // correction
+  dds::BatchWriter<msg::VehicleBatch> vehicle(session, msg::ROLE_PLANT);
+  dds::BatchWriter<msg::InstrumentsBatch> instruments(session, msg::ROLE_CORRECTION);
   // Both batches go out when full, at the end, and before this service waits: the steps
   // it holds may be the ones the loop needs next.
   auto send = [&](std::int64_t through) {

@@ -1,5 +1,6 @@
 #include "gyrocosim/dds/endpoints.hpp"
 
+#include <algorithm>
 #include <exception>
 #include <iostream>
 #include <sstream>
@@ -10,11 +11,28 @@ namespace gyrocosim::dds {
 
 namespace fdds = eprosima::fastdds::dds;
 
-fdds::DataWriter* create_data_writer(Session& session, const char* topic, fdds::TypeSupport type) {
+void MatchedReaders::on_publication_matched(fdds::DataWriter*, const fdds::PublicationMatchedStatus& status) {
+  std::lock_guard<std::mutex> lock(mutex_);
+  const auto& handle = status.last_subscription_handle;
+  if (status.current_count_change > 0) {
+    handles_.push_back(handle);
+  } else if (status.current_count_change < 0) {
+    handles_.erase(std::remove(handles_.begin(), handles_.end(), handle), handles_.end());
+  }
+}
+
+std::vector<eprosima::fastrtps::rtps::InstanceHandle_t> MatchedReaders::handles() const {
+  std::lock_guard<std::mutex> lock(mutex_);
+  return handles_;
+}
+
+fdds::DataWriter* create_data_writer(Session& session, const char* topic, fdds::TypeSupport type,
+                                     MatchedReaders* matched) {
   Participant& participant = session.participant();
   fdds::Topic* t = participant.topic(topic, type);
   fdds::DataWriterQos qos = data_writer_qos(participant, topic);
-  return check_created(participant.publisher()->create_datawriter(t, qos, nullptr),
+  return check_created(participant.publisher()->create_datawriter(t, qos, matched,
+                                                                  fdds::StatusMask::publication_matched()),
                        std::string("the writer of topic '") + topic + "'");
 }
 
@@ -41,12 +59,15 @@ void on_endpoint_deleted() noexcept {
   arm_exit_watchdog(std::uncaught_exceptions() > 0 ? kExitFailed : 0);
 }
 
-std::string writer_unmatched(fdds::DataWriter* writer, const char* topic, int expected_readers) {
-  fdds::PublicationMatchedStatus matched;
-  check(writer->get_publication_matched_status(matched), std::string("reading the match status of '") + topic + "'");
-  if (matched.current_count >= expected_readers) return {};
+std::string writer_unmatched(fdds::DataWriter* writer, const char* topic, const MatchedReaders& matched,
+                             const Session& session, msg::Role consumer) {
+  const auto handles = matched.handles();
+  for (const auto& h : handles) {
+    if (session.from_member(consumer, h)) return {};
+  }
   std::ostringstream text;
-  text << "writer '" << topic << "' matched " << matched.current_count << " of " << expected_readers << " readers";
+  text << "writer '" << topic << "' has not matched the reader of the " << role_name(consumer) << " (matched "
+       << handles.size() << " other reader" << (handles.size() == 1 ? "" : "s") << ")";
   fdds::OfferedIncompatibleQosStatus incompatible;
   if (writer->get_offered_incompatible_qos_status(incompatible) == ReturnCode::RETCODE_OK &&
       incompatible.total_count > 0) {

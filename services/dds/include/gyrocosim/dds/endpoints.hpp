@@ -6,6 +6,7 @@
 #include <cmath>
 #include <cstdint>
 #include <exception>
+#include <mutex>
 #include <optional>
 #include <stdexcept>
 #include <string>
@@ -13,6 +14,7 @@
 #include <vector>
 
 #include <fastdds/dds/publisher/DataWriter.hpp>
+#include <fastdds/dds/publisher/DataWriterListener.hpp>
 #include <fastdds/dds/subscriber/DataReader.hpp>
 #include <fastdds/dds/subscriber/DataReaderListener.hpp>
 #include <fastdds/dds/subscriber/SampleInfo.hpp>
@@ -25,14 +27,30 @@
 
 namespace gyrocosim::dds {
 
+// The readers a data writer has matched (Fast DDS 2.9.1's get_matched_subscriptions()
+// returns RETCODE_UNSUPPORTED): start-up waits for the reader of the member that consumes
+// the topic, not for any reader, since observers match too.
+class MatchedReaders : public eprosima::fastdds::dds::DataWriterListener {
+ public:
+  void on_publication_matched(eprosima::fastdds::dds::DataWriter*,
+                              const eprosima::fastdds::dds::PublicationMatchedStatus& status) override;
+  std::vector<eprosima::fastrtps::rtps::InstanceHandle_t> handles() const;
+
+ private:
+  mutable std::mutex mutex_;
+  std::vector<eprosima::fastrtps::rtps::InstanceHandle_t> handles_;
+};
+
 // Non-template parts (endpoints.cpp).
 eprosima::fastdds::dds::DataWriter* create_data_writer(Session& session, const char* topic,
-                                                       eprosima::fastdds::dds::TypeSupport type);
+                                                       eprosima::fastdds::dds::TypeSupport type,
+                                                       MatchedReaders* matched);
 eprosima::fastdds::dds::DataReader* create_data_reader(Session& session, const char* topic,
                                                        eprosima::fastdds::dds::TypeSupport type);
 void delete_data_writer(Session& session, eprosima::fastdds::dds::DataWriter* writer) noexcept;
 void delete_data_reader(Session& session, eprosima::fastdds::dds::DataReader* reader) noexcept;
-std::string writer_unmatched(eprosima::fastdds::dds::DataWriter* writer, const char* topic, int expected_readers);
+std::string writer_unmatched(eprosima::fastdds::dds::DataWriter* writer, const char* topic,
+                             const MatchedReaders& matched, const Session& session, msg::Role consumer);
 std::string reader_unmatched(eprosima::fastdds::dds::DataReader* reader, const char* topic);
 // Throw BadSample naming topic, expected and received step/run, or the field.
 void check_header(const char* topic, std::uint64_t run_id, std::int64_t step, std::int64_t t_ns,
@@ -135,13 +153,13 @@ class Writer : public Endpoint {
  public:
   using Traits = TopicTraits<Msg>;
 
-  // `expected_readers`: how many readers start-up waits for (the protocol's consumers).
-  Writer(Session& session, int expected_readers)
+  // `consumer`: the member whose reader start-up waits for.
+  Writer(Session& session, msg::Role consumer)
       : session_(session),
-        expected_readers_(expected_readers),
+        consumer_(consumer),
         corruption_(corruption_for(Traits::label, field_names())),
-        writer_(create_data_writer(session, Traits::name, eprosima::fastdds::dds::TypeSupport(
-                                                              new typename Traits::PubSubType()))) {
+        writer_(create_data_writer(session, Traits::name,
+                                   eprosima::fastdds::dds::TypeSupport(new typename Traits::PubSubType()), &matched_)) {
     session_.add(this);
   }
   ~Writer() override {
@@ -180,7 +198,9 @@ class Writer : public Endpoint {
     }
   }
 
-  std::string unmatched() const override { return writer_unmatched(writer_, Traits::name, expected_readers_); }
+  std::string unmatched() const override {
+    return writer_unmatched(writer_, Traits::name, matched_, session_, consumer_);
+  }
   void wait_acknowledged() override {
     session_.wait_acknowledged(writer_, std::string("topic '") + Traits::name + "'");
   }
@@ -201,7 +221,8 @@ class Writer : public Endpoint {
   }
 
   Session& session_;
-  int expected_readers_;
+  msg::Role consumer_;
+  MatchedReaders matched_;  // before writer_: the writer is deleted before it
   std::optional<Corruption> corruption_;
   eprosima::fastdds::dds::DataWriter* writer_;
 };
@@ -343,7 +364,7 @@ class BatchWriter {
  public:
   using Element = typename BatchTraits<Batch>::Element;
 
-  BatchWriter(Session& session, int expected_readers) : writer_(session, expected_readers) {
+  BatchWriter(Session& session, msg::Role consumer) : writer_(session, consumer) {
     BatchTraits<Batch>::elements(pending_).reserve(kBatchSteps);
     BatchTraits<Batch>::elements(sending_).reserve(kBatchSteps);
   }
