@@ -50,17 +50,25 @@ kinds=role,state,step-negative,step-huge,instance-empty,instance-control
 intrude "$run_id" "$WORK/intruder-own.log" --status-malformed "$kinds"
 intrude "$run_id" "$WORK/intruder-spoof.log" --status-malformed role,state,step-negative,step-huge --spoof
 exited "${PID[logger]}" && fail "the run ended before every malformed sample was sent: not mid-run (slow machine?)"
+[ "$(cat "$WORK"/intruder-{own,spoof}.log | grep -c '^sent .* acknowledged=1$')" -eq 10 ] ||
+  fail "not every malformed sample was acknowledged by the run's status readers"
 wait_all 120
 for s in "${GYROCOSIM_ROLES[@]}"; do
   [ "${CODE[$s]}" -eq 0 ] || fail "$s exited with ${CODE[$s]}: $(cat -v "$out/logs/$s.log")"
 done
 clean_logs "$out"
-# Each malformed field was seen and named by at least one service.
-warned() { grep -h "gyrocosim/status" "$out"/logs/*.log | grep -i "warning" | grep -q -- "$1"; }
-for token in "role 7" "state 42" "step -5" "step 1000000000000" "instance"; do
-  warned "$token" || fail "no service warned of the Status with $token: $(grep -h warning "$out"/logs/*.log | cat -v)"
+# Every service warned of each malformed sample, naming the topic and the value (the first
+# four kinds twice: from the intruder's own instance and from the logger's, spoofed).
+for s in "${GYROCOSIM_ROLES[@]}"; do
+  warnings="$(grep "warning: topic 'gyrocosim/status': ignoring a sample of" "$out/logs/$s.log")" || true
+  for expect in "2|unknown role 7 (" "2|unknown state 42 (" "2|step -5 (" "2|step 1000000000000 (" \
+                "1|instance '' of 0 characters" "1|outside printable ASCII"; do
+    n="$(grep -cF -- "${expect#*|}" <<< "$warnings")" || true
+    [ "$n" -eq "${expect%%|*}" ] ||
+      fail "$s warned $n time(s) of '${expect#*|}', expected ${expect%%|*}: $(cat -v "$out/logs/$s.log")"
+  done
 done
-grep -h "warning" "$out"/logs/*.log | sort | uniq -c | sed 's/^/  /'
+grep -h "warning" "$out/logs/plant.log" | sed 's/^/  /'
 same_tables "$WORK/local" "$out"
 echo "malformed fields: every service ignored them with a warning; the run completed with gyro-sim's tables"
 
