@@ -38,7 +38,18 @@ if [ -e "$out/ca/ca.key.pem" ] && [ "$force" = 0 ]; then
 fi
 mkdir -p "$out"
 out="$(cd "$out" && pwd)"
-services=(trajectory plant correction logger)
+source "$(dirname "${BASH_SOURCE[0]}")/../launch/roles.sh"
+services=("${GYROCOSIM_ROLES[@]}")
+# What each role publishes and subscribes (follows services/*/main.cpp); every service
+# publishes and reads the status topic (start-up handshake, the logger's progress, end of
+# run, faults).
+declare -A publishes=([trajectory]="vehicle instruments status" [plant]="measurements records status"
+                      [correction]="torques status" [logger]="status")
+declare -A subscribes=([trajectory]="status" [plant]="vehicle torques status"
+                       [correction]="instruments measurements status" [logger]="records status")
+for s in "${services[@]}"; do
+  [ -n "${publishes[$s]:-}" ] || die "role $s (deploy/launch/roles.sh) has no grant here: add its topics"
+done
 domains='<domains><id_range><min>0</min><max>232</max></id_range></domains>'
 umask 077
 
@@ -105,9 +116,7 @@ $(topic_rule '*')
 </dds>
 EOF
 
-# Permissions: one grant per identity, default DENY. Who publishes what follows
-# services/*/main.cpp; every service publishes and reads the status topic (start-up
-# handshake, the logger's progress, end of run, faults).
+# Permissions: one grant per identity (publishes, subscribes above), default DENY.
 # Every endpoint lives in the partition of its run (services/dds/participant.hpp).
 topics() { local t; for t in "$@"; do printf '<topic>gyrocosim/%s</topic>' "$t"; done; }
 partitions='<partitions><partition>gyrocosim.run.*</partition></partitions>'
@@ -135,10 +144,7 @@ cat > "$out/permissions.xml" <<EOF
 <dds xmlns:xsi="http://www.w3.org/2001/XMLSchema-instance"
      xsi:noNamespaceSchemaLocation="http://www.omg.org/spec/DDS-SECURITY/20170901/omg_shared_ca_permissions.xsd">
   <permissions>
-$(grant trajectory "vehicle instruments status" "status")
-$(grant plant "measurements records status" "vehicle torques status")
-$(grant correction "torques status" "instruments measurements status")
-$(grant logger "status" "records status")
+$(for s in "${services[@]}"; do grant "$s" "${publishes[$s]}" "${subscribes[$s]}"; done)
   </permissions>
 </dds>
 EOF
