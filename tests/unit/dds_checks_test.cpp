@@ -108,11 +108,13 @@ std::string error_of(const std::function<void()>& f) {
 TEST(RecordBatch, CountsItsStepsAndRefusesAnEmptyOrOversizedBatch) {
   EXPECT_EQ(gd::steps_in(batch_of(5)), 5);
   EXPECT_EQ(gd::steps_in(gyrocosim::msg::Torques()), 1);
-  EXPECT_NO_THROW(gd::check_data(batch_of(gd::kBatchSteps), 0, true));
-  EXPECT_NE(error_of([] { gd::check_data(batch_of(0), 64, true); })
-                .find("topic 'gyrocosim/records', step 64: a batch of 0 steps (1 to 32 allowed) (refused to publish it)"),
+  // Checked on receipt only: a BatchWriter cannot send a batch of another size.
+  auto full = batch_of(gd::kBatchSteps), empty = batch_of(0), oversized = batch_of(33);
+  EXPECT_EQ(gd::check_received(full, 0), nullptr);
+  EXPECT_NE(error_of([&] { gd::check_received(empty, 64); })
+                .find("topic 'gyrocosim/records', step 64: a batch of 0 steps (1 to 32 allowed) (received)"),
             std::string::npos);
-  EXPECT_NE(error_of([] { gd::check_data(batch_of(33), 64, false); }).find("a batch of 33 steps (1 to 32 allowed) (received)"),
+  EXPECT_NE(error_of([&] { gd::check_received(oversized, 64); }).find("a batch of 33 steps (1 to 32 allowed) (received)"),
             std::string::npos);
 }
 
