@@ -13,8 +13,7 @@ begin=$(date +%s)
 cmake -S "$repo" -B "$repo/build" -DCMAKE_BUILD_TYPE=Release > "$repo/build.configure.log" 2>&1 ||
   { cat "$repo/build.configure.log"; exit 1; }
 cmake --build "$repo/build" -j"$jobs"
-# Tests labelled known_failing (none today) would be listed with their reasons in their CMakeLists.txt.
-(cd "$repo/build" && ctest --output-on-failure -j"$jobs" --timeout 900 -LE known_failing "$@")
+(cd "$repo/build" && ctest --output-on-failure -j"$jobs" --timeout 900 "$@")
 echo "test.sh: Release suite passed in $(($(date +%s) - begin)) s"
 [ "${GYROCOSIM_SANITIZE_STAGE:-1}" = 1 ] || exit 0
 
@@ -34,7 +33,7 @@ rm -rf "$reports" && mkdir -p "$reports"
 export UBSAN_OPTIONS="print_stacktrace=1:halt_on_error=1:log_path=$reports/ubsan"
 export ASAN_OPTIONS="new_delete_type_mismatch=0:log_path=$reports/asan"
 status=0
-(cd "$asan" && ctest --output-on-failure -j"$jobs" --timeout 900 -L 'unit|integration' -LE 'soak|bench|known_failing' "$@") ||
+(cd "$asan" && ctest --output-on-failure -j"$jobs" --timeout 900 -L 'unit|integration' -LE 'soak|bench' "$@") ||
   status=$?
 if [ -n "$(ls -A "$reports")" ]; then
   echo "test.sh: sanitizer reports:" >&2
