@@ -15,7 +15,9 @@
 #     several runs), and on 10^4, 10^5, 10^6 steps (time and peak RSS: linear, flat);
 #  5. the distributed co-simulation on 10^4, 10^5, 10^6 steps (wall time and each
 #     service's peak RSS: linear, flat), and on 20,000 steps with the `local` profile and
-#     with the `secure` one (deploy/security/make-certs.sh material): what security costs.
+#     with the `secure` one (deploy/security/make-certs.sh material): what security costs;
+#     then the plant's step p50 with one gyro-tap attached against none, in alternated
+#     pairs of runs (30,000 steps; --quick 3,000): what an observer costs the loop.
 #     Every run's files are compared with gyro-sim's.
 # Prints a table and writes FILE (default build/bench/bench.json; the work files go
 # beside it, in bench-work/). --quick: 10,000 steps, 2,000 round trips, short kernel
@@ -55,10 +57,12 @@ if [ "$quick" = 1 ]; then
   steps="${steps:-10000}" rtt_samples="${rtt_samples:-2000}" rtt_warmup=500
   kernel_args=(--benchmark_min_time=0.02 --benchmark_repetitions=1)
   local_repeats=1 scaling=(1000 10000 100000) cosim_scaling=(1000 10000) secure_steps=2000
+  tap_pairs=3 tap_steps=3000
 else
   steps="${steps:-108000}" rtt_samples="${rtt_samples:-20000}" rtt_warmup=2000
   kernel_args=(--benchmark_min_time=0.3 --benchmark_repetitions=5 --benchmark_report_aggregates_only=true)
   local_repeats=5 scaling=(10000 100000 1000000) cosim_scaling=(10000 100000 1000000) secure_steps=20000
+  tap_pairs=3 tap_steps=30000
 fi
 [[ "$steps" =~ ^[0-9]+$ ]] && [ "$steps" -ge 100 ] || die "--steps $steps: expected an integer >= 100"
 [[ "$rtt_samples" =~ ^[0-9]+$ ]] && [ "$rtt_samples" -ge 10 ] || die "--rtt-samples $rtt_samples: expected an integer >= 10"
@@ -69,7 +73,7 @@ ping_domain="$domain" cosim_domain=$((domain + 1))
 
 # --- build -----------------------------------------------------------------------------
 targets=(gyro-sim "${GYROCOSIM_ROLES[@]/#/gyro-}"
-         gyro-bench-pingpong gyro-bench-rusage gyro-bench-kernels)
+         gyro-tap gyro-bench-pingpong gyro-bench-rusage gyro-bench-kernels)
 if [ -n "${GYROCOSIM_BIN_DIR:-}" ]; then
   bin="$(cd "$GYROCOSIM_BIN_DIR" && pwd)"
   default_out="$(dirname "$bin")/bench/bench.json"
@@ -243,7 +247,7 @@ cosim_run() {
   local tag="$1" step_file="$2" event="${3:-}"
   local dir="$work/$tag" run_id s entries=() plant_pid="" i
   mkdir -p "$dir/logs"
-  run_id="$(od -An -N8 -tu8 /dev/urandom | tr -d ' ')"
+  run_id="${cosim_run_id:-$(od -An -N8 -tu8 /dev/urandom | tr -d ' ')}"
   local common=("${cosim_scenario:-$scenario}" --domain "$cosim_domain" --run-id "$run_id") order=(plant)
   for s in "${GYROCOSIM_ROLES[@]}"; do [ "$s" = plant ] || order+=("$s"); done
   for s in "${order[@]}"; do
@@ -391,6 +395,48 @@ for n in "${cosim_scaling[@]}"; do other_cosim "cosim-scaling.$n" "$n"; done
 other_cosim cosim-plain "$secure_steps"
 cosim_startup_retry=1 other_cosim cosim-secure "$secure_steps" GYROCOSIM_PROFILE=secure GYROCOSIM_SECURITY_DIR="$work/certs"
 rm -rf "$work/certs"
+
+# tap_cosim TAG TAP: a run of $tap_steps steps timed by its plant; with TAP=1 a gyro-tap
+# (deploy/launch/tap.sh, under gyro-bench-rusage) watches it from before the start to the
+# logger's FINISHED, reporting once per second. Its files must equal gyro-sim's.
+tap_cosim() {
+  local tag="$1" with_tap="$2" tap_pid="" f
+  cosim_scenario="$work/tap-bench.yaml" cosim_steps="$tap_steps"
+  cosim_run_id="$(od -An -N8 -tu8 /dev/urandom | tr -d ' ')"
+  mkdir -p "$work/$tag"
+  if [ "$with_tap" = 1 ]; then
+    run_bg "$work/$tag/tap.csv" "$bin/gyro-bench-rusage" --out "$work/$tag.tap.rusage.json" -- \
+      "$here/launch/tap.sh" --domain "$cosim_domain" --run-id "$cosim_run_id" --csv
+    tap_pid=$last_pid
+  fi
+  cosim_run "$tag" "$work/$tag/step-times.txt"
+  if [ -n "$tap_pid" ]; then
+    pids=("$tap_pid")
+    wait_all 30 tap="$tap_pid" || { tail -n 5 "$work/$tag/tap.csv" >&2; die "gyro-tap ($tag) failed: $why"; }
+    pids=()
+    grep -q ",FINISHED,$tap_steps\$" "$work/$tag/tap.csv" ||
+      die "$tag: gyro-tap did not watch the run to its end: $(tail -n 3 "$work/$tag/tap.csv")"
+  fi
+  for f in truth measurements torques vehicle; do
+    cmp -s "$work/tap-bench.local/$f.csv" "$work/$tag/run/$f.csv" || die "$tag: $f.csv differs from gyro-sim's"
+  done
+  python3 "$report" step-times "$work/$tag/step-times.txt" "gyro-plant GYROCOSIM_STEP_TIMES" "$work/$tag.steps.json"
+  rm -rf "$work/$tag/run"/*.csv "$work/$tag/step-times.txt"
+  cosim_scenario="" cosim_steps="" cosim_run_id=""
+}
+echo "bench.sh:       $tap_pairs pairs of $tap_steps-step runs without and with one gyro-tap attached"
+python3 "$report" scenario "$base_scenario" "$tap_steps" "$work/tap-bench.yaml"
+"$bin/gyro-sim" "$work/tap-bench.yaml" --out "$work/tap-bench.local" > "$work/tap-bench.local.log" 2>&1 ||
+  die "gyro-sim failed on $work/tap-bench.yaml"
+# Alternated, and which comes first alternates too, so that a drift of the machine's
+# speed during the pairs weighs on both alike.
+for i in $(seq 1 "$tap_pairs"); do
+  if [ $((i % 2)) = 1 ]; then order=(0 1); else order=(1 0); fi
+  for t in "${order[@]}"; do
+    if [ "$t" = 1 ]; then tap_cosim "tap-pair.$i.tap" 1; else tap_cosim "tap-pair.$i.notap" 0; fi
+  done
+done
+rm -rf "$work/tap-bench.local"
 
 cut -d' ' -f1-3 /proc/loadavg > "$work/loadavg-end.txt"
 python3 "$report" assemble "$work" "$out"

@@ -137,6 +137,28 @@ def probe_overhead(work):
     return 1e6 * (median(with_probe) - median(plain))
 
 
+def tap_overhead(work):
+    """The plant's step p50 in the alternated runs with one gyro-tap attached and without
+    (deploy/bench.sh, part 5): each pair, and the medians of each side over the pairs."""
+    pairs = []
+    for i in sorted(int(os.path.basename(p).split(".")[1])
+                    for p in glob.glob(os.path.join(work, "tap-pair.*.tap.steps.json"))):
+        tap = load(os.path.join(work, f"tap-pair.{i}.tap.steps.json"))
+        notap = load(os.path.join(work, f"tap-pair.{i}.notap.steps.json"))
+        r = load(os.path.join(work, f"tap-pair.{i}.tap.tap.rusage.json"))
+        # The kernel's account (deploy/launch/tap.sh execs gyro-tap: no children).
+        cpu_percent = 100.0 * (r["user_s"] + r["sys_s"]) / r["wall_s"]
+        pairs.append({"tap_p50_us": tap["p50_us"], "notap_p50_us": notap["p50_us"],
+                      "tap_p99_us": tap["p99_us"], "notap_p99_us": notap["p99_us"],
+                      "steps": tap["steps_timed"] + 1, "tap_cpu_percent": cpu_percent})
+    if not pairs:
+        return {}
+    tap_p50 = median([p["tap_p50_us"] for p in pairs])
+    notap_p50 = median([p["notap_p50_us"] for p in pairs])
+    return {"tap_step_p50_us": tap_p50, "notap_step_p50_us": notap_p50, "tap_overhead_ratio": tap_p50 / notap_p50,
+            "tap_cpu_percent": median([p["tap_cpu_percent"] for p in pairs]), "tap_pairs": pairs}
+
+
 def read_loadavg(path):
     try:
         return [float(x) for x in open(path).read().split()[:3]]
@@ -336,6 +358,7 @@ def assemble(work, out):
         "scaling": scaling,
         "cosim_scaling": cosim_scaling,
         "security": security,
+        **tap_overhead(work),
         "scenario": meta["scenario"],
         "quick": meta["quick"],
         "commit": meta.get("commit"),
@@ -393,6 +416,10 @@ def print_table(r):
     for s in r["cosim_scaling"]:
         rss = "/".join(f"{s['peak_rss_mb'][f'gyro-{x}']:.1f}" for x in ("trajectory", "plant", "correction", "logger"))
         print(f"  {'':<16}{s['steps']:>10}{s['wall_s']:>9.3f}{s['us_per_step']:>9.1f}  {rss}")
+    if r.get("tap_pairs"):
+        print(f"  one gyro-tap attached, {len(r['tap_pairs'])} alternated pairs of {r['tap_pairs'][0]['steps']} steps: "
+              f"step p50 {r['tap_step_p50_us']:.1f} us against {r['notap_step_p50_us']:.1f} us without "
+              f"(x {r['tap_overhead_ratio']:.3f}); the tap used {r['tap_cpu_percent']:.1f} % of a CPU")
     sec = r.get("security")
     if sec:
         print(f"  security, {sec['steps']} steps: plain {sec['plain_step_us']:.1f} us/step, secure "

@@ -7,7 +7,8 @@ import math
 import sys
 
 NUMBERS = ["dds_rtt_p50_us", "dds_rtt_p99_us", "cosim_step_mean_us", "cosim_steps_per_s", "cosim_rtf",
-           "local_steps_per_s", "plant_step_us", "law_call_ns", "logger_rows_per_s"]
+           "local_steps_per_s", "plant_step_us", "law_call_ns", "logger_rows_per_s",
+           "tap_step_p50_us", "notap_step_p50_us", "tap_overhead_ratio", "tap_cpu_percent"]
 PER_STEP = ["cosim_step_p50_us", "cosim_step_p99_us"]
 PROCESSES = ["gyro-trajectory", "gyro-plant", "gyro-correction", "gyro-logger", "gyro-sim"]
 MACHINE = ["cpu_model", "cores", "kernel", "date"]
@@ -39,6 +40,10 @@ def main(path):
             if not (finite_positive(run.get("us_per_step")) and isinstance(run.get("peak_rss_mb"), dict) and
                     all(finite_positive(run["peak_rss_mb"].get(p)) for p in PROCESSES[:4])):
                 errors.append(f"cosim_scaling: incomplete run {run!r}")
+    pairs = data.get("tap_pairs")
+    if not isinstance(pairs, list) or not pairs or not all(
+            finite_positive(p.get(k)) for p in pairs for k in ["tap_p50_us", "notap_p50_us"]):
+        errors.append(f"tap_pairs = {pairs!r}: expected the alternated runs with and without a tap")
     security = data.get("security")
     if not isinstance(security, dict) or not all(
             finite_positive(security.get(k)) for k in ["plain_step_us", "secure_step_us", "secure_over_plain"]):
