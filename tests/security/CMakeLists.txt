@@ -6,8 +6,10 @@ target_compile_options(gyro-intruder PRIVATE ${GYROCOSIM_WARNINGS})
 target_link_libraries(gyro-intruder PRIVATE gyrocosim_idl fastrtps fastcdr)
 set_target_properties(gyro-intruder PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/tests)
 
-# Each test: its own DDS domain (the integration tests use 110-113; bench.sh 140-141, 150),
-# its own work directory; all on one host (loopback and shared memory).
+# Each test: its own DDS domain, its own work directory; all on one host (loopback and shared
+# memory). Domains in use: 110-113 and 120-139 integration (soak 137-138), 140-141 bench.sh,
+# 150 bench.quick, 154-160 multihost, security (these four: 154, 157-159) and contract,
+# 170-179 gyro-tap, 180-189 the federation's integration tests.
 function(gyrocosim_security_test name domain)
   add_test(NAME security.${name}
            COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/${name}.sh ${CMAKE_BINARY_DIR}/bin ${domain}

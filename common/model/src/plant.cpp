@@ -13,6 +13,8 @@
 #include <string>
 #include <type_traits>
 
+#include "gyrocosim/model/earth.hpp"
+
 // Method: Adams-Moulton with fixed-point (functional) iteration. The closed loop is not
 // stiff: its fastest mode decays at sigma K / Xi ~ 0.14 1/s and the law's gain K/H ~ 3.6 1/s
 // is the largest rate a Jacobian could show, both far below 1/dt; so a non-stiff method with
@@ -185,13 +187,13 @@ class CvodePlant final : public Plant {
       ydot[1] = r.beta;
       ydot[2] = r.gamma;
       ydot[3] = r.delta;
-      ydot[4] = held_vn_ / earth_.radius;  // phi' = v_N / R
+      ydot[4] = lat_rate(earth_, held_vn_);
     } else {
       const GyroAngles x{y[0], y[1], 0.0, 0.0};
       const GyroRates r = single_rotor_rates(gyro_, earth_, x, y[2], held_vn_, held_ve_, held_torques_, guard_);
       ydot[0] = r.alpha;
       ydot[1] = r.beta;
-      ydot[2] = held_vn_ / earth_.radius;
+      ydot[2] = lat_rate(earth_, held_vn_);
     }
   }
 

@@ -48,8 +48,8 @@ struct Instruments {
   double lat = 0.0;    // phi [rad]
 };
 
-// Gyrosphere constants (section 1): B angular momentum of each gyro, eps half the angle
-// between the rotor axes at rest, kappa the antiparallelogram spring stiffness.
+// The gyrosphere: the paper's two rotors (section 1; state alpha..delta), or one rotor
+// (section 3; gamma = delta = 0, eps = 0).
 enum class GyroModel { two_rotor, single_rotor };
 
 // Constants of the correction law (1.2)-(1.3).
@@ -72,6 +72,8 @@ struct SolverConfig {
   double initial_step = 1e-7;
 };
 
+// Gyrosphere constants (section 1): B angular momentum of each gyro, eps half the angle
+// between the rotor axes at rest, kappa the antiparallelogram spring stiffness.
 struct GyroParams {
   double B = 0.70710678118654752;
   double epsilon = 0.78539816339744831;

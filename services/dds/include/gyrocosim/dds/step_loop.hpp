@@ -2,10 +2,10 @@
 // The lockstep loop of a service on the critical path (plant, correction computer), run
 // from two threads. Fast DDS's receive thread runs the next step as soon as its last
 // input arrives (on_data_available), so the sample is used where it lands: waking this
-// service's main thread for it cost about a quarter of each round trip here (measured by
-// gyro-bench-pingpong --wait slice against --wait inline). The main thread keeps the
-// session (faults, signals, liveliness, the status topic) and runs the steps that had to
-// wait for something else (the logger's window, the pace).
+// service's main thread for it cost more than half of each round trip (gyro-bench-pingpong
+// --wait slice against --wait inline; the figures are in the README's Performance). The
+// main thread keeps the session (faults, signals, liveliness, the status topic) and runs
+// the steps that had to wait for something else (the logger's window, the pace).
 //
 // Every step runs under one mutex, in step order, whichever thread runs it; so does every
 // use of the Session. The results cannot depend on which thread ran a step.
