@@ -155,8 +155,9 @@ Setup read_setup(const std::string& path) {
 }
 
 // Roitenberg's law (1.2)-(1.3), from MODEL.md. It stands in three places on purpose: here,
-// common/laws (the built-in roitenberg1965) and deploy/plugins/example-law (C); the tests
-// require all three to give the same files bit for bit, so change them together.
+// common/laws/src/roitenberg1965.cpp (the built-in law) and deploy/plugins/example-law (C);
+// the tests require all three to give the same files bit for bit (same operations in the
+// same order), so change them together.
 msg::Torques law(const Setup& s, const msg::Measurement& m, double v, double phi) {
   const double H = 2.0 * s.B * std::cos(s.epsilon), Xi = 2.0 * s.B * std::sin(s.epsilon);
   const double v_r = v / s.R;

@@ -9,6 +9,10 @@ RoitenbergConstants roitenberg_constants(const model::GyroParams& gyro, const mo
   return RoitenbergConstants{gyro.H(), gyro.Xi(), gains, earth};
 }
 
+// The law (1.2)-(1.3) stands in three places on purpose: here, in the C plugin
+// (deploy/plugins/example-law) and in the standalone correction computer
+// (services/standalone-correction); the tests require all three to give the same files,
+// bit for bit (same operations in the same order): change them together.
 model::Torques roitenberg1965(const RoitenbergConstants& c, const model::Measurement& m, double v,
                               double phi) {
   const double k = c.gains.K;

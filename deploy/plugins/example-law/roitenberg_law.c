@@ -1,7 +1,9 @@
 /* Example correction-law plugin: Roitenberg's law (1.2)-(1.3), written in plain C against
  * plugin_abi.h alone, as a user would write one out of tree. With the same constants it gives
  * the same torques, bit for bit, as the built-in law `roitenberg1965` (same operations in the
- * same order), which the integration test checks.
+ * same order), which the integration test checks. The law stands in three places on purpose
+ * (here, common/laws/src/roitenberg1965.cpp and services/standalone-correction): the tests
+ * require all three to match, bit for bit, so change them together.
  *
  * Parameters (correction.params): `speed_weight` (default 1): the fraction of the speed log's
  * v the law uses; 0 gives the classical speed-uncorrected compass.
