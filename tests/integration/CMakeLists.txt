@@ -44,6 +44,12 @@ gyrocosim_integration_test(exit_watchdog 139 120)
 gyrocosim_integration_test(multi_run 180 240)
 gyrocosim_integration_test(other_run 181 120)
 gyrocosim_integration_test(malformed_status 182 240)
+# Observers (domains 170-179): gyro-tap before, during, re-attached, killed, three at once.
+set(domain 170)
+foreach(mode before midrun reattach kill three malformed)
+  gyrocosim_integration_case(tap_${mode} tap_run ${domain} 120 ${mode})
+  math(EXPR domain "${domain} + 1")
+endforeach()
 # The table checker of the tests above, on damaged tables (no DDS).
 add_test(NAME integration.verify_tables_checker
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/verify_tables_test.sh ${CMAKE_CURRENT_BINARY_DIR}/verify_tables_checker)

@@ -6,6 +6,8 @@
 #   reattach  a tap attached mid-run, stopped (SIGTERM) and attached again
 #   kill      a tap attached mid-run and SIGKILLed mid-run
 #   three     three taps at once: the run's reports, the runs on the domain, the status topic
+#   malformed a tap watching a run into whose partition gyro-intruder publishes malformed
+#             Status samples: it reports each once on stderr (escaped), ignores it, goes on
 # Every time: the four services exit 0, the run's files equal gyro-sim's bit for bit, and
 # what the tap printed shows the members and the steps advancing, each step's time and
 # alpha..delta equal to truth.csv's (tap_check.py); a tap that saw the run end exits 0.
@@ -18,7 +20,7 @@ if [ "$mode" != before ]; then
   # second here) and see every member (each re-announces itself every 1.25 s); 9 s at 20 x
   # for two taps one after the other.
   pace=40
-  [ "$mode" = reattach ] && pace=20
+  [ "$mode" = reattach ] || [ "$mode" = malformed ] && pace=20
   scenario="$WORK/paced.yaml"
   edit_scenario "$SCENARIOS/flight_short.yaml" "$scenario" "pace: fast=>pace: $pace"
 fi
@@ -36,14 +38,15 @@ start_tap() {
   ALL_PIDS+=($!)
   shm_track "$SHM_TRACK" "$!"
 }
-# wait_tap NAME EXPECTED_CODE TIMEOUT_S: the tap exits with that code in time.
+# wait_tap NAME EXPECTED_CODE TIMEOUT_S [WARNINGS]: the tap exits with that code in time, and
+# warns of nothing unless WARNINGS is given.
 wait_tap() {
-  local name="$1" want="$2" timeout="$3" t code=0
+  local name="$1" want="$2" timeout="$3" warnings="${4:-}" t code=0
   for t in $(seq $((timeout * 10))); do exited "${TAP[$name]}" && break; sleep 0.1; done
   exited "${TAP[$name]}" || fail "tap $name still running after ${timeout} s: $(tail -n 3 "$WORK/$name.out")"
   wait "${TAP[$name]}" || code=$?
   [ "$code" -eq "$want" ] || fail "tap $name exited $code, expected $want: $(cat "$WORK/$name.err")"
-  if grep -q "warning" "$WORK/$name.err"; then fail "tap $name warned: $(cat "$WORK/$name.err")"; fi
+  if [ -z "$warnings" ] && grep -q "warning" "$WORK/$name.err"; then fail "tap $name warned: $(cat "$WORK/$name.err")"; fi
   echo "tap $name exited $code"
 }
 # wait_tap_members NAME TIMEOUT_S: until the tap has printed a report showing all four members
@@ -138,6 +141,35 @@ case "$mode" in
     grep -Eq "run $id  logger +FINISHED +step 1800 of 1800" "$WORK/status.out" ||
       fail "the status topic tap does not show the logger's FINISHED"
     echo "three taps at once: reports, the runs on the domain, the status topic"
+    ;;
+  malformed)
+    INTRUDER="$BIN/../tests/gyro-intruder"
+    [ -x "$INTRUDER" ] || fail "$INTRUDER not built"
+    start_tap a --run-id "$run_id" --csv --every 100
+    sleep 1
+    start_run "$out" "$scenario" "$run_id"
+    wait_rows "$out/truth.csv" 100 60
+    # Each malformed sample from a writer of its own, sent once the four members' status
+    # readers and the tap's have matched it (malformed_status.sh).
+    FASTRTPS_DEFAULT_PROFILES_FILE="$REPO/deploy/profiles/local.xml" "$INTRUDER" --domain "$DOMAIN" \
+      --run-id "$run_id" --duration 30 --readers 5 \
+      --status-malformed role,state,step-negative,step-huge,instance-empty,instance-control \
+      > "$WORK/intruder.log" 2>&1 || fail "gyro-intruder failed: $(cat "$WORK/intruder.log")"
+    exited "${PID[logger]}" && fail "the run ended before every malformed sample was sent: not mid-run"
+    run_ends
+    wait_tap a 0 20 warnings
+    check_tap a --every 100 --min-rows 10 --finished
+    cat "$WORK/a.err"
+    for what in "unknown role 7" "unknown state 42" "step -5 " "step 1000000000000 " "instance '' of 0 characters" \
+                "instance 'gyro-\\x1b[2J\\x1b]0;owned\\x07\\x0d\\x0aFAKE: ok\\x7f\\x01\\x1b[31m@evil:1'"; do
+      grep -qF "topic 'gyrocosim/status': ignored a sample of writer " "$WORK/a.err" ||
+        fail "the tap does not name the topic and the sender"
+      grep -qF -- "$what" "$WORK/a.err" || fail "the tap does not report '$what'"
+    done
+    [ "$(grep -c warning "$WORK/a.err")" -eq 6 ] || fail "expected 6 warnings, one per malformed sender"
+    bad="$(LC_ALL=C grep -naP '[\x00-\x08\x0b-\x1f\x7f]' "$WORK/a.out" "$WORK/a.err" | head -n 3 | cat -v)" || true
+    [ -z "$bad" ] || fail "the tap printed raw control characters (shown by cat -v): $bad"
+    echo "the tap reported each malformed sample once, escaped, and watched the run to its end"
     ;;
   *) fail "unknown mode $mode" ;;
 esac
