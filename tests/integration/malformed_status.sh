@@ -22,8 +22,9 @@ edit_scenario "$SCENARIOS/flight_short.yaml" "$scenario" "pace: fast=>pace: 8"  
 intrude() {
   local run_id="$1" log="$2" p c=0
   shift 2
-  FASTRTPS_DEFAULT_PROFILES_FILE="$REPO/deploy/profiles/local.xml" \
-    "$INTRUDER" --domain "$DOMAIN" --run-id "$run_id" --duration 30 "$@" > "$log" 2>&1 &
+  # With the services' profile (GYROCOSIM_PROFILE, as the launch scripts resolve it).
+  (source "$LAUNCH/common.sh" && gyrocosim_profile_setup intruder &&
+    exec "$INTRUDER" --domain "$DOMAIN" --run-id "$run_id" --duration 30 "$@") > "$log" 2>&1 &
   p=$!
   ALL_PIDS+=($p)
   shm_track "$SHM_TRACK" "$p"
