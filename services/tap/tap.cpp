@@ -160,11 +160,21 @@ federation::WireStatus to_wire(const msg::Status& s) {
 
 Tap::Tap(const Options& options, std::ostream& out, std::ostream& err) : options_(options), out_(out), err_(err) {}
 
-Tap::Run* Tap::run_for(std::uint64_t run_id, bool create) {
+bool Tap::gone(const Run& run, double now_s) {
+  for (const Member& m : run.members) {
+    if (now_s - m.heard_s <= kGoneAfter_s) return false;
+  }
+  return true;
+}
+
+Tap::Run* Tap::run_for(std::uint64_t run_id, double create_at_s) {
   auto found = runs_.find(run_id);
   if (found != runs_.end()) return &found->second;
-  if (!create) return nullptr;
-  if (runs_.size() >= kMaxRuns) return nullptr;
+  if (create_at_s < 0) return nullptr;
+  if (runs_.size() >= kMaxRuns) {  // make room: forget the runs that are gone
+    for (auto it = runs_.begin(); it != runs_.end();) it = gone(it->second, create_at_s) ? runs_.erase(it) : ++it;
+    if (runs_.size() >= kMaxRuns) return nullptr;
+  }
   return &runs_[run_id];
 }
 
@@ -196,14 +206,14 @@ void Tap::on_status(const msg::Status& sample, const federation::WriterId& write
     return bad(kStatusTopicName, writer, sender,
                "run id " + hex_id(wire.run_id) + " (this tap watches run " + hex_id(*options_.run_id) + ")");
   }
-  Run* known = run_for(wire.run_id, false);
+  Run* known = run_for(wire.run_id);
   if (known == nullptr && wire.steps < 0) {
     return bad(kStatusTopicName, writer, sender, "steps " + std::to_string(wire.steps) + " (a run has steps >= 0)");
   }
   const federation::Checked checked = federation::check_status(wire, known ? known->steps : wire.steps);
   if (!checked.status) return bad(kStatusTopicName, writer, sender, checked.error);
   const federation::Status& s = *checked.status;
-  Run* run = known ? known : run_for(s.run_id, true);
+  Run* run = known ? known : run_for(s.run_id, now_s);
   if (run == nullptr) {
     return bad(kStatusTopicName, writer, sender, "run " + hex_id(s.run_id) + ": already " +
                                                      std::to_string(kMaxRuns) + " runs on this domain");
@@ -261,7 +271,7 @@ void Tap::on_records(const msg::RecordBatch& batch, const federation::WriterId& 
     return bad(kRecordsTopicName, writer, sender_name(writer),
                "run id " + hex_id(batch.run_id()) + " (this tap watches run " + hex_id(*options_.run_id) + ")");
   }
-  Run* run = run_for(batch.run_id(), false);
+  Run* run = run_for(batch.run_id());
   if (run == nullptr) return;  // no member of it heard yet: its last step is not known
   const std::string error = check_records(batch, *run);
   if (!error.empty()) return bad(kRecordsTopicName, writer, sender_name(writer), error);
@@ -289,7 +299,7 @@ void Tap::tick(double now_s) {
   if (finish_pending_) {
     finish_pending_ = false;
     finished_ = true;
-    Run* run = run_for(*options_.run_id, false);
+    Run* run = run_for(*options_.run_id);
     if (!options_.status_topic) report(*options_.run_id, *run, run->latest, now_s);
     return;
   }
@@ -306,7 +316,7 @@ void Tap::tick(double now_s) {
   if (options_.status_topic) return;
   if (!options_.run_id) return list(now_s);
   if (options_.every > 0) return;
-  Run* run = run_for(*options_.run_id, false);
+  Run* run = run_for(*options_.run_id);
   if (run != nullptr) {
     report(*options_.run_id, *run, run->latest, now_s);
   } else if (options_.csv) {
@@ -390,7 +400,7 @@ void Tap::list(double now_s) {
   std::size_t shown = 0;
   std::string lines;
   for (const auto& [id, run] : runs_) {
-    bool alive = false;
+    if (gone(run, now_s)) continue;
     std::string states;
     std::vector<const Member*> by_role;
     for (const Member& m : run.members) by_role.push_back(&m);
@@ -398,12 +408,10 @@ void Tap::list(double now_s) {
                      [](const Member* a, const Member* b) { return a->status.role < b->status.role; });
     for (const Member* member : by_role) {
       const Member& m = *member;
-      alive = alive || now_s - m.heard_s <= kGoneAfter_s;
       states += (states.empty() ? "" : options_.csv ? ";" : ", ");
       states += std::string(federation::role_name(m.status.role)) + (options_.csv ? ":" : " ") +
                 federation::state_name(m.status.state);
     }
-    if (!alive) continue;
     ++shown;
     const std::string step = run.latest.step >= 0 ? std::to_string(run.latest.step) : "";
     if (options_.csv) {

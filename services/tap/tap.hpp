@@ -71,7 +71,11 @@ class Tap {
     std::int64_t next_every = 0;  // --every: the next step to report
   };
 
-  Run* run_for(std::uint64_t run_id, bool create);
+  // The run of that id; a new one if create_at_s >= 0 (forgetting runs gone by then if
+  // kMaxRuns are kept), nullptr if unknown or no room.
+  Run* run_for(std::uint64_t run_id, double create_at_s = -1);
+  // Every member silent for kGoneAfter_s.
+  static bool gone(const Run& run, double now_s);
   void bad(const char* topic, const federation::WriterId& writer, const std::string& sender,
            const std::string& what);
   std::string sender_name(const federation::WriterId& writer) const;

@@ -355,6 +355,23 @@ TEST_F(TapTest, WithoutARunIdListsTheRunsOnTheDomain) {
             "  run 0x0000000000001234  step 32 of 1000  members 2: plant RUNNING, logger RUNNING\n");
 }
 
+TEST_F(TapTest, KeepsAtMost64RunsAndForgetsThoseGoneForANewOne) {
+  Options o;
+  Tap tap(o, out, err);
+  for (std::uint8_t i = 0; i < 64; ++i) {
+    tap.on_status(status(msg::ROLE_LOGGER, msg::STATE_RUNNING, 0, "gyro-logger@h:1", 100u + i), writer(i), 0.1);
+  }
+  EXPECT_EQ(err.str(), "");
+  tap.on_status(status(msg::ROLE_LOGGER, msg::STATE_RUNNING, 0, "gyro-logger@h:1", 999), writer(200), 5.0);
+  EXPECT_NE(err.str().find("run 0x00000000000003e7: already 64 runs on this domain"), std::string::npos) << err.str();
+  tap.on_status(status(msg::ROLE_LOGGER, msg::STATE_RUNNING, 0, "gyro-logger@h:1", 999), writer(201), 10.2);
+  tap.tick(10.5);  // the 64 are gone (silent for more than 10 s): the new run took a place
+  EXPECT_EQ(out.str(),
+            "[   10.5 s] 1 run(s) on domain 0\n"
+            "  run 0x00000000000003e7  step - of 1000  members 1: logger RUNNING\n");
+  EXPECT_EQ(tap.bad_samples(), 1u);
+}
+
 TEST_F(TapTest, TopicStatusPrintsEverySampleEscapedAndQuoted) {
   Options o = options();
   o.status_topic = true;
