@@ -30,9 +30,9 @@ echo "valid certificate, no permission: create_datawriter(gyrocosim/torques) ref
 # Self-granted permissions: the real logger grant plus the torques, signed by another CA.
 rogue="$WORK/rogue-certs"
 make_certs "$rogue"
-sed 's|<publish><topics><topic>gyrocosim/status</topic></topics></publish>|<publish><topics><topic>gyrocosim/status</topic><topic>gyrocosim/torques</topic></topics></publish>|' \
+sed 's|<publish><topics><topic>gyrocosim/status</topic></topics>|<publish><topics><topic>gyrocosim/status</topic><topic>gyrocosim/torques</topic></topics>|' \
   "$CERTS/permissions.xml" > "$WORK/self-granted.xml"
-grep -A8 'CN=gyrocosim-logger' "$WORK/self-granted.xml" | grep -q 'gyrocosim/torques</topic></topics></publish>' ||
+grep -A8 'CN=gyrocosim-logger' "$WORK/self-granted.xml" | grep -q '<publish><topics><topic>gyrocosim/status</topic><topic>gyrocosim/torques</topic></topics>' ||
   fail "could not write the self-granted permissions"
 openssl smime -sign -text -in "$WORK/self-granted.xml" -out "$WORK/self-granted.p7s" \
   -signer "$rogue/ca/ca.cert.pem" -inkey "$rogue/ca/ca.key.pem" || fail "signing the self-granted permissions"

@@ -147,12 +147,20 @@ TEST(RecordBatch, AReaderKeepsTheValidRecordsBeforeABadOneAndReportsItNext) {
 }
 
 TEST(RecordBatch, TestHookSetsAFieldOfOneRecordAndCutsTheBatch) {
-  auto b = batch_of(4);
-  gd::set_data(b, 3, "truth_delta", 2.5);
+  auto b = batch_of(4);  // steps 100..103
+  ::setenv(gd::kCorruptVariable, "records:103:truth_delta=2.5", 1);
+  EXPECT_TRUE(gd::WriteHook<gyrocosim::msg::RecordBatch>().apply(b, 100));
   EXPECT_DOUBLE_EQ(b.records()[3].truth_delta(), 2.5);
   EXPECT_DOUBLE_EQ(b.records()[2].truth_delta(), 0.0);
-  gd::keep_first_steps(b, 1);
-  EXPECT_EQ(b.records().size(), 1u);
+  auto other = batch_of(4);  // steps 104..107: not touched
+  EXPECT_TRUE(gd::WriteHook<gyrocosim::msg::RecordBatch>().apply(other, 104));
+  EXPECT_DOUBLE_EQ(other.records()[3].truth_delta(), 0.0);
+  ::setenv(gd::kCorruptVariable, "records:101:withhold", 1);
+  gd::WriteHook<gyrocosim::msg::RecordBatch> withhold;
+  EXPECT_TRUE(withhold.apply(b, 100));
+  EXPECT_EQ(b.records().size(), 1u);  // step 100 only
+  EXPECT_FALSE(withhold.apply(other, 104));
+  ::unsetenv(gd::kCorruptVariable);
   const auto names = gd::data_field_names<gyrocosim::msg::RecordBatch>();
   ASSERT_EQ(names.size(), 17u);
   EXPECT_EQ(names.front(), "vehicle_lat");
@@ -337,4 +345,52 @@ TEST(StepTimes, NamesTheVariableAndTheFileItCannotCreate) {
               std::string::npos)
         << e.what();
   }
+}
+
+// Each type's field table (topics.cpp) serves fields(), set(), to_msg() and from_msg():
+// every field named as in the IDL, in its order, and carried through both conversions.
+namespace {
+// `model`: the model value's fields, in the IDL's order.
+template <class Traits, class Elem, class Model>
+void expect_table(const std::vector<std::string>& idl_names, Model model) {
+  Elem m;
+  for (std::size_t i = 0; i < idl_names.size(); ++i) Traits::set(m, idl_names[i], 1.5 + static_cast<double>(i));
+  const auto fields = Traits::fields(m);
+  ASSERT_EQ(fields.size(), idl_names.size());
+  for (std::size_t i = 0; i < idl_names.size(); ++i) {
+    EXPECT_EQ(fields[i].first, idl_names[i]);
+    EXPECT_EQ(fields[i].second, 1.5 + static_cast<double>(i)) << idl_names[i];
+  }
+  const std::vector<double> values = model(gd::from_msg(m));
+  ASSERT_EQ(values.size(), idl_names.size());
+  for (std::size_t i = 0; i < idl_names.size(); ++i) EXPECT_EQ(values[i], fields[i].second) << idl_names[i];
+  const Elem back = gd::to_msg(gd::from_msg(m));
+  const auto round_trip = Traits::fields(back);
+  for (std::size_t i = 0; i < idl_names.size(); ++i) EXPECT_EQ(round_trip[i].second, fields[i].second) << idl_names[i];
+}
+}  // namespace
+
+TEST(Topics, EachFieldTableNamesSetsAndConvertsEveryField) {
+  namespace msg = gyrocosim::msg;
+  namespace model = gyrocosim::model;
+  using V = std::vector<double>;
+  expect_table<gd::BatchTraits<msg::VehicleBatch>, msg::Vehicle>(
+      {"lat", "lon", "vn", "ve", "course", "speed"},
+      [](const model::VehicleState& v) { return V{v.lat, v.lon, v.vn, v.ve, v.course, v.speed}; });
+  expect_table<gd::BatchTraits<msg::InstrumentsBatch>, msg::Instruments>(
+      {"speed", "lat"}, [](const model::Instruments& i) { return V{i.speed, i.lat}; });
+  expect_table<gd::TopicTraits<msg::Measurement>, msg::Measurement>(
+      {"beta", "gamma", "psi_plus_alpha"}, [](const model::Measurement& x) { return V{x.beta, x.gamma, x.psi_plus_alpha}; });
+  expect_table<gd::TopicTraits<msg::Torques>, msg::Torques>(
+      {"m_zeta", "m_xstar", "m_z", "m_y1"}, [](const model::Torques& t) { return V{t.m_zeta, t.m_xstar, t.m_z, t.m_y1}; });
+  expect_table<gd::BatchTraits<msg::RecordBatch>, msg::Record>(
+      {"vehicle_lat", "vehicle_lon", "vehicle_vn", "vehicle_ve", "vehicle_course", "vehicle_speed", "truth_alpha",
+       "truth_beta", "truth_gamma", "truth_delta", "measured_beta", "measured_gamma", "measured_psi_plus_alpha",
+       "torque_m_zeta", "torque_m_xstar", "torque_m_z", "torque_m_y1"},
+      [](const gd::StepRecord& r) {
+        return V{r.vehicle.lat,   r.vehicle.lon,         r.vehicle.vn,     r.vehicle.ve,     r.vehicle.course,
+                 r.vehicle.speed, r.truth.alpha,         r.truth.beta,     r.truth.gamma,    r.truth.delta,
+                 r.measured.beta, r.measured.gamma,      r.measured.psi_plus_alpha,          r.torques.m_zeta,
+                 r.torques.m_xstar, r.torques.m_z,       r.torques.m_y1};
+      });
 }

@@ -141,19 +141,4 @@ void report_discarded(const char* topic, msg::Role producer) {
             << role_name(producer) << " (a second instance?)\n";
 }
 
-void report_corruption(const char* topic, const Corruption& c) {
-  if (c.withhold) {
-    std::cerr << "TEST ONLY (" << kCorruptVariable << "): sending nothing more on topic '" << topic
-              << "' from step " << c.step << " on\n";
-    return;
-  }
-  std::cerr << "TEST ONLY (" << kCorruptVariable << "): sending a corrupted sample of topic '" << topic
-            << "' at step " << c.step << ": " << c.field << " = ";
-  if (c.field == "step" || c.field == "run_id") {
-    std::cerr << c.header << "\n";
-  } else {
-    std::cerr << c.value << "\n";
-  }
-}
-
 }  // namespace gyrocosim::dds

@@ -19,6 +19,7 @@
 #include <fastdds/dds/subscriber/DataReaderListener.hpp>
 #include <fastdds/dds/subscriber/SampleInfo.hpp>
 
+#include "gyrocosim/dds/batch.hpp"
 #include "gyrocosim/dds/error.hpp"
 #include "gyrocosim/dds/qos.hpp"
 #include "gyrocosim/dds/session.hpp"
@@ -56,29 +57,13 @@ std::string reader_unmatched(eprosima::fastdds::dds::DataReader* reader, const c
 void check_header(const char* topic, std::uint64_t run_id, std::int64_t step, std::int64_t t_ns,
                   const SessionConfig& config, std::int64_t expected_step);
 void check_fields(const char* topic, std::int64_t step, const Field* fields, std::size_t count, bool sending);
-void report_corruption(const char* topic, const Corruption& corruption);
 void report_discarded(const char* topic, msg::Role producer);
 // The first endpoint deleted marks the way out: arms the exit watchdog (exit.hpp).
 void on_endpoint_deleted() noexcept;
 
-// What Writer and Reader need of a sample's steps. A sample carries one step, or, for a
-// batched topic (BatchTraits), the elements of consecutive steps from its header's step.
-template <class Msg, class = void>
-struct is_batch : std::false_type {};
-template <class Msg>
-struct is_batch<Msg, std::void_t<typename BatchTraits<Msg>::Element>> : std::true_type {};
-
 // On receipt: throws BadSample unless 1 <= count <= kBatchSteps, naming the topic and the step.
 void check_batch_size(const char* topic, std::size_t count, std::int64_t step);
 
-template <class Msg>
-std::int64_t steps_in(const Msg& sample) {
-  if constexpr (is_batch<Msg>::value) {
-    return static_cast<std::int64_t>(BatchTraits<Msg>::elements(sample).size());
-  } else {
-    return 1;
-  }
-}
 // Throws naming the topic, the step and the first field of a batch's element i (of step
 // step + i) that is not finite.
 template <class Msg>
@@ -121,34 +106,6 @@ std::exception_ptr check_received(Msg& sample, std::int64_t step) {
   return nullptr;
 }
 template <class Msg>
-std::vector<std::string> data_field_names() {
-  std::vector<std::string> names;
-  if constexpr (is_batch<Msg>::value) {
-    for (const Field& f : BatchTraits<Msg>::fields(typename BatchTraits<Msg>::Element())) names.emplace_back(f.first);
-  } else {
-    for (const Field& f : TopicTraits<Msg>::fields(Msg())) names.emplace_back(f.first);
-  }
-  return names;
-}
-// Test only: sets a data field of the sample's step `index` (0 but in a batch).
-template <class Msg>
-void set_data(Msg& sample, std::size_t index, const std::string& field, double value) {
-  if constexpr (is_batch<Msg>::value) {
-    BatchTraits<Msg>::set(BatchTraits<Msg>::elements(sample).at(index), field, value);
-  } else {
-    TopicTraits<Msg>::set(sample, field, value);
-  }
-}
-// Test only: keeps the batch's first `count` elements (never called for a single step).
-template <class Msg>
-void keep_first_steps(Msg& sample, std::size_t count) {
-  if constexpr (is_batch<Msg>::value) {
-    auto& elements = BatchTraits<Msg>::elements(sample);
-    if (count < elements.size()) elements.resize(count);
-  }
-}
-
-template <class Msg>
 class Writer : public Endpoint {
  public:
   using Traits = TopicTraits<Msg>;
@@ -157,7 +114,6 @@ class Writer : public Endpoint {
   Writer(Session& session, msg::Role consumer)
       : session_(session),
         consumer_(consumer),
-        corruption_(corruption_for(Traits::label, field_names())),
         writer_(create_data_writer(session, Traits::name,
                                    eprosima::fastdds::dds::TypeSupport(new typename Traits::PubSubType()), &matched_)) {
     session_.add(this);
@@ -179,18 +135,7 @@ class Writer : public Endpoint {
     sample.step(step);
     sample.t_ns(step * config.dt_ns);
     check_data(sample, step, true);
-    if (corruption_) {
-      const Corruption& c = *corruption_;
-      const std::int64_t end = step + steps_in(sample);  // one past the sample's last step
-      const bool hit = c.step >= step && c.step < end;    // the sample holds step c.step
-      if (hit) report_corruption(Traits::name, c);
-      if (c.withhold && end > c.step) {
-        if (step >= c.step) return;
-        keep_first_steps(sample, static_cast<std::size_t>(c.step - step));
-      } else if (hit) {
-        corrupt(sample, static_cast<std::size_t>(c.step - step));
-      }
-    }
+    if (!test_hook_.apply(sample, step)) return;
     session_.keep_alive();
     if (!writer_->write(&sample)) {
       throw DdsError(std::string("writing step ") + std::to_string(step) + " on topic '" + Traits::name +
@@ -206,24 +151,10 @@ class Writer : public Endpoint {
   }
 
  private:
-  static std::vector<std::string> field_names() { return data_field_names<Msg>(); }
-  // TEST ONLY (GYROCOSIM_TEST_CORRUPT, test_hooks.hpp): the corruption of the sample's
-  // step `index` (a header field: the sample's header).
-  void corrupt(Msg& sample, std::size_t index) {
-    const Corruption& c = *corruption_;
-    if (c.field == "step") {
-      sample.step(static_cast<std::int64_t>(c.header));
-    } else if (c.field == "run_id") {
-      sample.run_id(c.header);
-    } else {
-      set_data(sample, index, c.field, c.value);
-    }
-  }
-
   Session& session_;
   msg::Role consumer_;
   MatchedReaders matched_;  // before writer_: the writer is deleted before it
-  std::optional<Corruption> corruption_;
+  WriteHook<Msg> test_hook_;
   eprosima::fastdds::dds::DataWriter* writer_;
 };
 

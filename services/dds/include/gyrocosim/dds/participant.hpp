@@ -23,19 +23,13 @@ inline constexpr const char* kDataReaderProfile = "gyrocosim_data_reader";
 inline constexpr const char* kStatusWriterProfile = "gyrocosim_status_writer";
 inline constexpr const char* kStatusReaderProfile = "gyrocosim_status_reader";
 
-// TEST ONLY (tests/integration/packet_loss.sh): GYROCOSIM_TEST_DROP_PERCENT=P (0..100)
-// replaces the profile's transports by Fast DDS's test transport (test_UDPv4Transport),
-// UDPv4 on 127.0.0.1, dropping P % of the datagrams that carry samples of the data and
-// status topics (discovery and liveliness messages are not dropped); shared memory and
-// the builtin transports are off. Unset in normal use.
-inline constexpr const char* kDropPercentVariable = "GYROCOSIM_TEST_DROP_PERCENT";
 
 // Loads `profile_file` (if not empty) into the participant factory and checks that the
 // participant profile exists; otherwise the profiles must come from the file named by
 // FASTRTPS_DEFAULT_PROFILES_FILE (set by deploy/launch/*.sh). Throws DdsError.
 void load_profiles(const std::string& profile_file);
 
-struct LossyTransportStats;
+class LossyTransport;
 
 // Runs share a domain: every endpoint of a run lives in the DDS partition of its run id,
 // so that samples of another run never reach its readers (a partition is matched before
@@ -63,7 +57,7 @@ class Participant {
   eprosima::fastdds::dds::Publisher* publisher_ = nullptr;
   eprosima::fastdds::dds::Subscriber* subscriber_ = nullptr;
   std::map<std::string, eprosima::fastdds::dds::Topic*> topics_;
-  std::shared_ptr<LossyTransportStats> lossy_;  // set when GYROCOSIM_TEST_DROP_PERCENT is used
+  std::shared_ptr<LossyTransport> lossy_;  // TEST ONLY (test_hooks.hpp): GYROCOSIM_TEST_DROP_PERCENT
 };
 
 }  // namespace gyrocosim::dds
