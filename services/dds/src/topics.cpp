@@ -4,157 +4,115 @@
 
 namespace gyrocosim::dds {
 
-msg::Vehicle to_msg(const model::VehicleState& v) {
-  msg::Vehicle m;
-  m.lat(v.lat);
-  m.lon(v.lon);
-  m.vn(v.vn);
-  m.ve(v.ve);
-  m.course(v.course);
-  m.speed(v.speed);
-  return m;
-}
-
-msg::Instruments to_msg(const model::Instruments& i) {
-  msg::Instruments m;
-  m.speed(i.speed);
-  m.lat(i.lat);
-  return m;
-}
-
-msg::Measurement to_msg(const model::Measurement& x) {
-  msg::Measurement m;
-  m.beta(x.beta);
-  m.gamma(x.gamma);
-  m.psi_plus_alpha(x.psi_plus_alpha);
-  return m;
-}
-
-msg::Record to_msg(const StepRecord& r) {
-  msg::Record m;
-  m.vehicle_lat(r.vehicle.lat);
-  m.vehicle_lon(r.vehicle.lon);
-  m.vehicle_vn(r.vehicle.vn);
-  m.vehicle_ve(r.vehicle.ve);
-  m.vehicle_course(r.vehicle.course);
-  m.vehicle_speed(r.vehicle.speed);
-  m.truth_alpha(r.truth.alpha);
-  m.truth_beta(r.truth.beta);
-  m.truth_gamma(r.truth.gamma);
-  m.truth_delta(r.truth.delta);
-  m.measured_beta(r.measured.beta);
-  m.measured_gamma(r.measured.gamma);
-  m.measured_psi_plus_alpha(r.measured.psi_plus_alpha);
-  m.torque_m_zeta(r.torques.m_zeta);
-  m.torque_m_xstar(r.torques.m_xstar);
-  m.torque_m_z(r.torques.m_z);
-  m.torque_m_y1(r.torques.m_y1);
-  return m;
-}
-
-msg::Torques to_msg(const model::Torques& t) {
-  msg::Torques m;
-  m.m_zeta(t.m_zeta);
-  m.m_xstar(t.m_xstar);
-  m.m_z(t.m_z);
-  m.m_y1(t.m_y1);
-  return m;
-}
-
-model::VehicleState from_msg(const msg::Vehicle& m) {
-  model::VehicleState v;
-  v.lat = m.lat();
-  v.lon = m.lon();
-  v.vn = m.vn();
-  v.ve = m.ve();
-  v.course = m.course();
-  v.speed = m.speed();
-  return v;
-}
-
-model::Instruments from_msg(const msg::Instruments& m) {
-  model::Instruments i;
-  i.speed = m.speed();
-  i.lat = m.lat();
-  return i;
-}
-
-model::Measurement from_msg(const msg::Measurement& m) {
-  model::Measurement x;
-  x.beta = m.beta();
-  x.gamma = m.gamma();
-  x.psi_plus_alpha = m.psi_plus_alpha();
-  return x;
-}
-
-StepRecord from_msg(const msg::Record& m) {
-  StepRecord r;
-  r.vehicle.lat = m.vehicle_lat();
-  r.vehicle.lon = m.vehicle_lon();
-  r.vehicle.vn = m.vehicle_vn();
-  r.vehicle.ve = m.vehicle_ve();
-  r.vehicle.course = m.vehicle_course();
-  r.vehicle.speed = m.vehicle_speed();
-  r.truth.alpha = m.truth_alpha();
-  r.truth.beta = m.truth_beta();
-  r.truth.gamma = m.truth_gamma();
-  r.truth.delta = m.truth_delta();
-  r.measured.beta = m.measured_beta();
-  r.measured.gamma = m.measured_gamma();
-  r.measured.psi_plus_alpha = m.measured_psi_plus_alpha();
-  r.torques.m_zeta = m.torque_m_zeta();
-  r.torques.m_xstar = m.torque_m_xstar();
-  r.torques.m_z = m.torque_m_z();
-  r.torques.m_y1 = m.torque_m_y1();
-  return r;
-}
-
-model::Torques from_msg(const msg::Torques& m) {
-  model::Torques t;
-  t.m_zeta = m.m_zeta();
-  t.m_xstar = m.m_xstar();
-  t.m_z = m.m_z();
-  t.m_y1 = m.m_y1();
-  return t;
-}
-
 namespace {
 
-// The Record's data fields: name, getter, setter, in the IDL's order.
-struct RecordField {
+// A data field: its name as in the IDL, its getter and setter in the generated class, and
+// the same quantity in the model's value type.
+template <class Msg, class Value>
+struct FieldMap {
   const char* name;
-  double (msg::Record::*get)() const;
-  void (msg::Record::*set)(double);
+  double (Msg::*get)() const;
+  void (Msg::*set)(double);
+  double& (*value)(Value&);
 };
+template <class Msg, class Value, std::size_t N>
+using FieldTable = std::array<FieldMap<Msg, Value>, N>;
 
-#define GYROCOSIM_RECORD_FIELD(f) RecordField{#f, &msg::Record::f, &msg::Record::f}
-const std::array<RecordField, 17> kRecordFields = {
-    GYROCOSIM_RECORD_FIELD(vehicle_lat),   GYROCOSIM_RECORD_FIELD(vehicle_lon),
-    GYROCOSIM_RECORD_FIELD(vehicle_vn),    GYROCOSIM_RECORD_FIELD(vehicle_ve),
-    GYROCOSIM_RECORD_FIELD(vehicle_course), GYROCOSIM_RECORD_FIELD(vehicle_speed),
-    GYROCOSIM_RECORD_FIELD(truth_alpha),   GYROCOSIM_RECORD_FIELD(truth_beta),
-    GYROCOSIM_RECORD_FIELD(truth_gamma),   GYROCOSIM_RECORD_FIELD(truth_delta),
-    GYROCOSIM_RECORD_FIELD(measured_beta), GYROCOSIM_RECORD_FIELD(measured_gamma),
-    GYROCOSIM_RECORD_FIELD(measured_psi_plus_alpha),
-    GYROCOSIM_RECORD_FIELD(torque_m_zeta), GYROCOSIM_RECORD_FIELD(torque_m_xstar),
-    GYROCOSIM_RECORD_FIELD(torque_m_z),    GYROCOSIM_RECORD_FIELD(torque_m_y1)};
-#undef GYROCOSIM_RECORD_FIELD
+#define GYROCOSIM_FIELD(Msg, Value, field, path) \
+  FieldMap<Msg, Value> { #field, &Msg::field, &Msg::field, [](Value& x) -> double& { return x.path; } }
 
-}  // namespace
+// One table per type, in the IDL's order.
+#define F(field) GYROCOSIM_FIELD(msg::Vehicle, model::VehicleState, field, field)
+const FieldTable<msg::Vehicle, model::VehicleState, 6> kVehicle = {F(lat), F(lon), F(vn), F(ve), F(course), F(speed)};
+#undef F
+#define F(field) GYROCOSIM_FIELD(msg::Instruments, model::Instruments, field, field)
+const FieldTable<msg::Instruments, model::Instruments, 2> kInstruments = {F(speed), F(lat)};
+#undef F
+#define F(field) GYROCOSIM_FIELD(msg::Measurement, model::Measurement, field, field)
+const FieldTable<msg::Measurement, model::Measurement, 3> kMeasurement = {F(beta), F(gamma), F(psi_plus_alpha)};
+#undef F
+#define F(field) GYROCOSIM_FIELD(msg::Torques, model::Torques, field, field)
+const FieldTable<msg::Torques, model::Torques, 4> kTorques = {F(m_zeta), F(m_xstar), F(m_z), F(m_y1)};
+#undef F
+#define F(field, path) GYROCOSIM_FIELD(msg::Record, StepRecord, field, path)
+const FieldTable<msg::Record, StepRecord, 17> kRecord = {
+    F(vehicle_lat, vehicle.lat),     F(vehicle_lon, vehicle.lon),       F(vehicle_vn, vehicle.vn),
+    F(vehicle_ve, vehicle.ve),       F(vehicle_course, vehicle.course), F(vehicle_speed, vehicle.speed),
+    F(truth_alpha, truth.alpha),     F(truth_beta, truth.beta),         F(truth_gamma, truth.gamma),
+    F(truth_delta, truth.delta),     F(measured_beta, measured.beta),   F(measured_gamma, measured.gamma),
+    F(measured_psi_plus_alpha, measured.psi_plus_alpha),
+    F(torque_m_zeta, torques.m_zeta), F(torque_m_xstar, torques.m_xstar), F(torque_m_z, torques.m_z),
+    F(torque_m_y1, torques.m_y1)};
+#undef F
+#undef GYROCOSIM_FIELD
 
-std::array<Field, 17> BatchTraits<msg::RecordBatch>::fields(const msg::Record& m) {
-  std::array<Field, 17> out{};
-  for (std::size_t i = 0; i < kRecordFields.size(); ++i) {
-    out[i] = {kRecordFields[i].name, (m.*kRecordFields[i].get)()};
-  }
+template <class Msg, class Value, std::size_t N>
+std::array<Field, N> fields_of(const FieldTable<Msg, Value, N>& table, const Msg& m) {
+  std::array<Field, N> out{};
+  for (std::size_t i = 0; i < N; ++i) out[i] = {table[i].name, (m.*table[i].get)()};
   return out;
 }
 
-void BatchTraits<msg::RecordBatch>::set(msg::Record& m, const std::string& field, double v) {
-  for (const RecordField& f : kRecordFields) {
+template <class Msg, class Value, std::size_t N>
+void set_field(const FieldTable<Msg, Value, N>& table, Msg& m, const std::string& field, double v) {
+  for (const auto& f : table) {
     if (field == f.name) (m.*f.set)(v);
   }
 }
+
+// By value: the table's accessors take the value type by reference.
+template <class Msg, class Value, std::size_t N>
+Msg to_msg_of(const FieldTable<Msg, Value, N>& table, Value value) {
+  Msg m;
+  for (const auto& f : table) (m.*f.set)(f.value(value));
+  return m;
+}
+
+template <class Msg, class Value, std::size_t N>
+Value from_msg_of(const FieldTable<Msg, Value, N>& table, const Msg& m) {
+  Value value;
+  for (const auto& f : table) f.value(value) = (m.*f.get)();
+  return value;
+}
+
+}  // namespace
+
+std::array<Field, 6> BatchTraits<msg::VehicleBatch>::fields(const msg::Vehicle& m) { return fields_of(kVehicle, m); }
+void BatchTraits<msg::VehicleBatch>::set(msg::Vehicle& m, const std::string& field, double v) {
+  set_field(kVehicle, m, field, v);
+}
+std::array<Field, 2> BatchTraits<msg::InstrumentsBatch>::fields(const msg::Instruments& m) {
+  return fields_of(kInstruments, m);
+}
+void BatchTraits<msg::InstrumentsBatch>::set(msg::Instruments& m, const std::string& field, double v) {
+  set_field(kInstruments, m, field, v);
+}
+std::array<Field, 3> TopicTraits<msg::Measurement>::fields(const msg::Measurement& m) {
+  return fields_of(kMeasurement, m);
+}
+void TopicTraits<msg::Measurement>::set(msg::Measurement& m, const std::string& field, double v) {
+  set_field(kMeasurement, m, field, v);
+}
+std::array<Field, 4> TopicTraits<msg::Torques>::fields(const msg::Torques& m) { return fields_of(kTorques, m); }
+void TopicTraits<msg::Torques>::set(msg::Torques& m, const std::string& field, double v) {
+  set_field(kTorques, m, field, v);
+}
+std::array<Field, 17> BatchTraits<msg::RecordBatch>::fields(const msg::Record& m) { return fields_of(kRecord, m); }
+void BatchTraits<msg::RecordBatch>::set(msg::Record& m, const std::string& field, double v) {
+  set_field(kRecord, m, field, v);
+}
+
+msg::Vehicle to_msg(const model::VehicleState& v) { return to_msg_of(kVehicle, v); }
+msg::Instruments to_msg(const model::Instruments& i) { return to_msg_of(kInstruments, i); }
+msg::Measurement to_msg(const model::Measurement& x) { return to_msg_of(kMeasurement, x); }
+msg::Record to_msg(const StepRecord& r) { return to_msg_of(kRecord, r); }
+msg::Torques to_msg(const model::Torques& t) { return to_msg_of(kTorques, t); }
+
+model::VehicleState from_msg(const msg::Vehicle& m) { return from_msg_of(kVehicle, m); }
+model::Instruments from_msg(const msg::Instruments& m) { return from_msg_of(kInstruments, m); }
+model::Measurement from_msg(const msg::Measurement& m) { return from_msg_of(kMeasurement, m); }
+StepRecord from_msg(const msg::Record& m) { return from_msg_of(kRecord, m); }
+model::Torques from_msg(const msg::Torques& m) { return from_msg_of(kTorques, m); }
 
 const char* role_name(msg::Role role) {
   switch (role) {

@@ -19,6 +19,8 @@ using Field = std::pair<const char*, double>;
 
 // TopicTraits<Msg>: a topic's type, name, who writes it; for the types sent alone
 // (measurements, torques) also its data fields and the test hook's setter.
+// Every type's data fields are one table in topics.cpp, read by fields(), set(),
+// to_msg() and from_msg() alike.
 template <class Msg>
 struct TopicTraits;
 // BatchTraits<Batch>: for the batched topics (the IDL's *Batch types), the element type,
@@ -41,19 +43,9 @@ struct BatchTraits<msg::VehicleBatch> {
   using Element = msg::Vehicle;
   static std::vector<msg::Vehicle>& elements(msg::VehicleBatch& b) { return b.vehicles(); }
   static const std::vector<msg::Vehicle>& elements(const msg::VehicleBatch& b) { return b.vehicles(); }
-  static std::array<Field, 6> fields(const msg::Vehicle& m) {
-    return {{{"lat", m.lat()}, {"lon", m.lon()}, {"vn", m.vn()}, {"ve", m.ve()},
-             {"course", m.course()}, {"speed", m.speed()}}};
-  }
+  static std::array<Field, 6> fields(const msg::Vehicle& m);
   // Test only (GYROCOSIM_TEST_CORRUPT): sets the data field of that name.
-  static void set(msg::Vehicle& m, const std::string& field, double v) {
-    if (field == "lat") m.lat(v);
-    else if (field == "lon") m.lon(v);
-    else if (field == "vn") m.vn(v);
-    else if (field == "ve") m.ve(v);
-    else if (field == "course") m.course(v);
-    else if (field == "speed") m.speed(v);
-  }
+  static void set(msg::Vehicle& m, const std::string& field, double v);
 };
 
 template <>
@@ -68,14 +60,9 @@ struct BatchTraits<msg::InstrumentsBatch> {
   using Element = msg::Instruments;
   static std::vector<msg::Instruments>& elements(msg::InstrumentsBatch& b) { return b.readings(); }
   static const std::vector<msg::Instruments>& elements(const msg::InstrumentsBatch& b) { return b.readings(); }
-  static std::array<Field, 2> fields(const msg::Instruments& m) {
-    return {{{"speed", m.speed()}, {"lat", m.lat()}}};
-  }
+  static std::array<Field, 2> fields(const msg::Instruments& m);
   // Test only (GYROCOSIM_TEST_CORRUPT): sets the data field of that name.
-  static void set(msg::Instruments& m, const std::string& field, double v) {
-    if (field == "speed") m.speed(v);
-    else if (field == "lat") m.lat(v);
-  }
+  static void set(msg::Instruments& m, const std::string& field, double v);
 };
 
 template <>
@@ -84,15 +71,9 @@ struct TopicTraits<msg::Measurement> {
   static constexpr const char* name = "gyrocosim/measurements";
   static constexpr const char* label = "measurements";
   static constexpr msg::Role producer = msg::ROLE_PLANT;
-  static std::array<Field, 3> fields(const msg::Measurement& m) {
-    return {{{"beta", m.beta()}, {"gamma", m.gamma()}, {"psi_plus_alpha", m.psi_plus_alpha()}}};
-  }
+  static std::array<Field, 3> fields(const msg::Measurement& m);
   // Test only (GYROCOSIM_TEST_CORRUPT): sets the data field of that name.
-  static void set(msg::Measurement& m, const std::string& field, double v) {
-    if (field == "beta") m.beta(v);
-    else if (field == "gamma") m.gamma(v);
-    else if (field == "psi_plus_alpha") m.psi_plus_alpha(v);
-  }
+  static void set(msg::Measurement& m, const std::string& field, double v);
 };
 
 template <>
@@ -101,16 +82,9 @@ struct TopicTraits<msg::Torques> {
   static constexpr const char* name = "gyrocosim/torques";
   static constexpr const char* label = "torques";
   static constexpr msg::Role producer = msg::ROLE_CORRECTION;
-  static std::array<Field, 4> fields(const msg::Torques& m) {
-    return {{{"m_zeta", m.m_zeta()}, {"m_xstar", m.m_xstar()}, {"m_z", m.m_z()}, {"m_y1", m.m_y1()}}};
-  }
+  static std::array<Field, 4> fields(const msg::Torques& m);
   // Test only (GYROCOSIM_TEST_CORRUPT): sets the data field of that name.
-  static void set(msg::Torques& m, const std::string& field, double v) {
-    if (field == "m_zeta") m.m_zeta(v);
-    else if (field == "m_xstar") m.m_xstar(v);
-    else if (field == "m_z") m.m_z(v);
-    else if (field == "m_y1") m.m_y1(v);
-  }
+  static void set(msg::Torques& m, const std::string& field, double v);
 };
 
 // Step k of the run directory's tables, as the plant sends it to the logger.
@@ -133,7 +107,6 @@ struct BatchTraits<msg::RecordBatch> {
   using Element = msg::Record;
   static std::vector<msg::Record>& elements(msg::RecordBatch& b) { return b.records(); }
   static const std::vector<msg::Record>& elements(const msg::RecordBatch& b) { return b.records(); }
-  // Its 17 data fields, named as in the IDL (topics.cpp: one table for both functions).
   static std::array<Field, 17> fields(const msg::Record& m);
   // Test only (GYROCOSIM_TEST_CORRUPT): sets the data field of that name.
   static void set(msg::Record& m, const std::string& field, double v);
