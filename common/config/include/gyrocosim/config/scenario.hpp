@@ -83,7 +83,8 @@ enum Section : unsigned {
   kVehicle = 1u << 4,
   kCosim = 1u << 5,
   kAllSections = 0x3fu,
-  // What the co-simulation (gyro-sim and the services) needs; earth is always optional.
+  // What the co-simulation needs: gyro-sim and every service read one set, so that all
+  // accept the same files (earth is always optional).
   kCosimSections = kGyrosphere | kCorrection | kVehicle | kCosim,
 };
 
