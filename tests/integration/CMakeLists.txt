@@ -50,6 +50,10 @@ foreach(mode before midrun reattach kill three malformed)
   gyrocosim_integration_case(tap_${mode} tap_run ${domain} 120 ${mode})
   math(EXPR domain "${domain} + 1")
 endforeach()
+# Every program's usage error exits with the one code of exit_codes.hpp (no DDS).
+add_test(NAME integration.usage_errors
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/usage_errors.sh ${CMAKE_BINARY_DIR}/bin ${CMAKE_CURRENT_BINARY_DIR}/usage_errors)
+set_tests_properties(integration.usage_errors PROPERTIES LABELS integration TIMEOUT 60)
 # The table checker of the tests above, on damaged tables (no DDS).
 add_test(NAME integration.verify_tables_checker
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/verify_tables_test.sh ${CMAKE_CURRENT_BINARY_DIR}/verify_tables_checker)
