@@ -83,8 +83,12 @@ std::string status_fault(const msg::Status& st, std::int64_t steps) {
   if (state > msg::STATE_STOPPED) {
     return "state " + std::to_string(state) + " is not one of 0..6 (starting, ready, running, done, finished, failed, stopped)";
   }
-  if (st.instance().size() == 0 || st.instance().size() > 63) {
-    return "instance of " + std::to_string(st.instance().size()) + " characters (1 to 63 allowed)";
+  const std::string instance = st.instance().to_string();
+  if (instance.empty() || instance.size() > 63) {
+    return "instance of " + std::to_string(instance.size()) + " characters (1 to 63 allowed)";
+  }
+  for (unsigned char c : instance) {
+    if (c < 0x20 || c >= 0x7f) return "instance has characters outside printable ASCII";
   }
   if (st.steps() != steps) return "steps " + std::to_string(st.steps()) + " (this run's last step is " + std::to_string(steps) + ")";
   if (st.step() < -1 || st.step() > steps) {
