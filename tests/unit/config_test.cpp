@@ -148,3 +148,24 @@ TEST(Scenario, ResolvedJsonEchoesTheConfiguration) {
   EXPECT_NE(json.find("\"steps\": 9000"), std::string::npos) << json;
   EXPECT_NE(json.find("\"epsilon\": 0.78539816339744828"), std::string::npos) << json;
 }
+
+TEST(Scenario, OutputFormats) {
+  const auto both = parse_scenario(kValid, "ok.yaml");
+  EXPECT_TRUE(both.output.csv && both.output.hdf5);  // the default
+  const auto csv = parse_scenario(kValid + "output: {formats: [csv]}\n", "ok.yaml");
+  EXPECT_TRUE(csv.output.csv && !csv.output.hdf5);
+  const auto h5 = parse_scenario(kValid + "output: {formats: [hdf5]}\n", "ok.yaml");
+  EXPECT_TRUE(!h5.output.csv && h5.output.hdf5);
+  const auto listed = parse_scenario(kValid + "output:\n  formats: [hdf5, csv]\n", "ok.yaml");
+  EXPECT_TRUE(listed.output.csv && listed.output.hdf5);
+  // The line of the bad value (line 10: the first after kValid's nine), the key, the value, what is allowed.
+  expect_error(kValid + "output: {formats: [csv, parquet]}\n",
+               {"bad.yaml:10:", "output.formats[1]", "'parquet'", "csv, hdf5"});
+  expect_error(kValid + "output: {formats: [csv, csv]}\n", {"bad.yaml:10:", "output.formats[1]", "given twice"});
+  expect_error(kValid + "output: {formats: []}\n", {"output.formats", "non-empty list of csv, hdf5"});
+  expect_error(kValid + "output: {formats: csv}\n", {"output.formats", "value csv", "non-empty list"});
+  expect_error(kValid + "output: {formats: [[csv]]}\n", {"output.formats[0]", "a list"});
+  expect_error(kValid + "output: {}\n", {"output.formats", "missing"});
+  expect_error(kValid + "output: {formats: [csv], gzip: 9}\n", {"output.gzip", "unknown key"});
+  expect_error(kValid + "output: csv\n", {"output", "must be a mapping"});
+}

@@ -174,6 +174,26 @@ void parse_cosim(const MapReader& r, CosimConfig& c) {
   r.reject_unknown_keys();
 }
 
+void parse_output(const MapReader& r, OutputConfig& o) {
+  const YAML::Node formats = r.node("formats");
+  const char* const allowed = "a non-empty list of csv, hdf5, each at most once";
+  if (!formats.IsDefined() || !formats.IsSequence() || formats.size() == 0) {
+    r.fail("formats", "value " + (formats.IsDefined() ? detail::scalar_text(formats) : std::string("missing")) +
+                          " is not allowed (" + allowed + ")");
+  }
+  o = {false, false};
+  for (std::size_t i = 0; i < formats.size(); ++i) {
+    const YAML::Node f = formats[i];
+    const std::string v = detail::scalar_text(f);
+    bool* chosen = !f.IsScalar() ? nullptr : v == "csv" ? &o.csv : v == "hdf5" ? &o.hdf5 : nullptr;
+    const std::string key = r.key_path("formats") + "[" + std::to_string(i) + "]";
+    if (chosen == nullptr) r.fail_at(f, key, "unknown value '" + v + "' (" + allowed + ")");
+    if (*chosen) r.fail_at(f, key, "value '" + v + "' given twice (" + allowed + ")");
+    *chosen = true;
+  }
+  r.reject_unknown_keys();
+}
+
 // Checks that need several sections: legs cover the run, start on step boundaries,
 // and never take the latitude to +-90 deg.
 void check_vehicle_against_cosim(const MapReader& vehicle, const Scenario& s) {
@@ -251,6 +271,7 @@ Scenario parse_scenario(const std::string& yaml_text, const std::string& source,
     if (s.present & kCorrection) parse_correction(top.map("correction"), s.correction);
     if (s.present & kStability) parse_stability(top.map("stability"), s.stability);
     if (s.present & kCosim) parse_cosim(top.map("cosim"), s.cosim);
+    if (top.node("output").IsDefined()) parse_output(top.map("output"), s.output);
     if (s.present & kVehicle) {
       const MapReader vehicle = top.map("vehicle");
       parse_vehicle(vehicle, s.vehicle, directory_of(source));

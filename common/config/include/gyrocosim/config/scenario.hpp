@@ -73,6 +73,12 @@ struct CosimConfig {
   double liveliness_timeout = 5.0; // [s] a silent peer is declared lost after this
 };
 
+// output: {formats: [csv, hdf5]}: which files hold the run's tables (default both).
+struct OutputConfig {
+  bool csv = true;   // truth.csv, measurements.csv, torques.csv, vehicle.csv
+  bool hdf5 = true;  // run.h5
+};
+
 // Which sections a program needs: a missing needed section is an error; a present
 // section is always validated whole.
 enum Section : unsigned {
@@ -97,6 +103,7 @@ struct Scenario {
   StabilityConfig stability;
   VehicleConfig vehicle;
   CosimConfig cosim;
+  OutputConfig output;  // optional in every program's file
   unsigned present = 0;  // Section bits found in the file
   std::string yaml_text; // the file as read, echoed into the run's metadata
 };
