@@ -242,6 +242,7 @@ class Computer {
       if (Clock::now() > deadline) throw std::runtime_error("start-up: peers missing after the peer timeout: " + missing());
       status_r_->wait_for_unread_message(Duration_t(0, 20000000));
     }
+    under_way_ = true;
     msg::InstrumentsBatch batch;  // the instruments of steps batch.step() on (1 to 32 of them)
     std::size_t next = 0;         // batch's element of step k
     for (std::int64_t k = 0; k <= s_.steps; ++k) {
@@ -310,9 +311,15 @@ class Computer {
   }
 
   // The contract: the current status again at least every liveliness_timeout / 4, so that
-  // an observer that joins late sees it, and the lease is kept.
+  // an observer that joins late sees it, and the lease is kept; once the run is under way,
+  // RUNNING with the last step done.
   void keep_alive() {
-    if (Clock::now() >= next_announce_) write_status();
+    if (Clock::now() < next_announce_) return;
+    if (under_way_ && (status_.state() == msg::STATE_READY || status_.state() == msg::STATE_RUNNING)) {
+      status_.state(msg::STATE_RUNNING);
+      status_.step(last_);
+    }
+    write_status();
   }
 
   // Liveliness, signals, and the peers' states.
@@ -394,7 +401,7 @@ class Computer {
   bool seen_[kRoles] = {};  // indexed by a role checked by status_fault
   std::set<std::string> warned_;
   msg::Status status_;
-  bool finished_ = false;
+  bool finished_ = false, under_way_ = false;
   std::int64_t last_ = -1;
   Clock::time_point next_announce_{};
 };
