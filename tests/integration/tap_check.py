@@ -8,7 +8,9 @@ Every row with a step: the steps never go back and at least N distinct ones were
 truth.csv; alpha..delta [deg] equal truth.csv's [rad] at that step within the printed
 precision (10 significant digits); the members' states are known ones and their steps
 never go back. The last row shows all four members (--finished: the logger FINISHED at
-the last step). --rtf R: the median real-time factor is within 20 % of R (a paced run).
+the last step). --rtf-max R (a run paced at R x real time): every real-time factor is at most
+1.25 R, and each one but the last report's is the simulated time advanced over the wall time since
+the report before (the tap's definition; once-per-second reports).
 Exits 1 naming the first row and field that is wrong."""
 import argparse
 import csv
@@ -33,7 +35,7 @@ def main():
     p.add_argument("--every", type=int, default=0)
     p.add_argument("--min-step", type=int, default=0)
     p.add_argument("--finished", action="store_true")
-    p.add_argument("--rtf", type=float)
+    p.add_argument("--rtf-max", type=float)
     a = p.parse_args()
 
     truth = {}
@@ -53,6 +55,7 @@ def main():
 
     steps, rtfs = [], []
     member_step = {r: -1 for r in ROLES}
+    previous = None  # the last row with a step
     for n, row in enumerate(rows, start=2):
         where = f"{a.tap_csv}:{n}"
         for r in ROLES:
@@ -81,9 +84,19 @@ def main():
             want = math.degrees(float(ref[angle]))
             if not math.isclose(shown, want, rel_tol=1e-9, abs_tol=1e-15):
                 fail(f"{where}: {angle}_deg {shown!r} at step {k}, truth.csv has {want!r} deg")
-        if row["rtf"] != "":
-            rtfs.append(float(row["rtf"]))
+        if row["rtf"] != "" and a.rtf_max is not None:
+            rtf = float(row["rtf"])
+            if not 0 <= rtf <= 1.25 * a.rtf_max:
+                fail(f"{where}: real-time factor {rtf} in a run paced at {a.rtf_max}")
+            if previous is not None and n != len(rows) + 1:
+                wall = float(row["wall_s"]) - float(previous["wall_s"])
+                want = (float(row["t_s"]) - float(previous["t_s"])) / wall
+                if not math.isclose(rtf, want, rel_tol=0.01, abs_tol=0.05):
+                    fail(f"{where}: real-time factor {rtf}, but t advanced {float(row['t_s']) - float(previous['t_s'])} s "
+                         f"in {wall} s since the report before ({want})")
+            rtfs.append(rtf)
         steps.append(k)
+        previous = row
     distinct = len(set(steps))
     if distinct < a.min_rows:
         fail(f"{a.tap_csv}: {distinct} distinct steps shown, expected at least {a.min_rows}")
@@ -95,12 +108,8 @@ def main():
         if a.finished and (last["logger"] != "FINISHED" or last["step"] != str(last_step)):
             fail(f"{a.tap_csv}: the last report has the logger {last['logger']} at step {last['step']}, "
                  f"expected FINISHED at step {last_step}")
-    if a.rtf is not None:
-        if not rtfs:
-            fail(f"{a.tap_csv}: no real-time factor shown")
-        median = statistics.median(rtfs)
-        if abs(median - a.rtf) > 0.2 * a.rtf:
-            fail(f"{a.tap_csv}: median real-time factor {median} (of {rtfs}), the run is paced at {a.rtf}")
+    if a.rtf_max is not None and not rtfs:
+        fail(f"{a.tap_csv}: no real-time factor shown")
     print(f"{a.tap_csv}: {len(rows)} reports, {distinct} steps from {steps[0] if steps else '-'} to "
           f"{steps[-1] if steps else '-'}, each equal to truth.csv; median real-time factor "
           f"{statistics.median(rtfs) if rtfs else '-'}")

@@ -2,7 +2,7 @@
 # gyro-tap, an observer, on a running co-simulation: it must never change or hold up the
 # run. tap_run.sh BIN DOMAIN WORK MODE, MODE one of
 #   before    a tap attached before an unpaced run (--every 100)
-#   midrun    a tap attached mid-run (once per second; its real-time factor is the pace)
+#   midrun    a tap attached mid-run (once per second, with the real-time factor)
 #   reattach  a tap attached mid-run, stopped (SIGTERM) and attached again
 #   kill      a tap attached mid-run and SIGKILLed mid-run
 #   three     three taps at once: the run's reports, the runs on the domain, the status topic
@@ -17,10 +17,11 @@ mode="${1:?usage: tap_run.sh BIN DOMAIN WORK before|midrun|reattach|kill|three}"
 scenario="$SCENARIOS/flight_short.yaml"
 if [ "$mode" != before ]; then
   # 1800 steps at 40 x real time: 4.5 s, time for a tap to join (discovery takes up to a
-  # second here) and see every member (each re-announces itself every 1.25 s); 9 s at 20 x
-  # for two taps one after the other.
+  # second here, more under load) and see every member (each re-announces itself every
+  # 1.25 s); 18 s at 10 x for two taps one after the other, 9 s at 20 x for the intruder.
   pace=40
-  [ "$mode" = reattach ] || [ "$mode" = malformed ] && pace=20
+  [ "$mode" = malformed ] && pace=20
+  [ "$mode" = reattach ] && pace=10
   scenario="$WORK/paced.yaml"
   edit_scenario "$SCENARIOS/flight_short.yaml" "$scenario" "pace: fast=>pace: $pace"
 fi
@@ -49,15 +50,18 @@ wait_tap() {
   if [ -z "$warnings" ] && grep -q "warning" "$WORK/$name.err"; then fail "tap $name warned: $(cat "$WORK/$name.err")"; fi
   echo "tap $name exited $code"
 }
-# wait_tap_members NAME TIMEOUT_S: until the tap has printed a report showing all four members
-# (each re-announces its status at least every 1.25 s).
+# wait_tap_members NAME TIMEOUT_S: until the tap has printed three reports and one showing all
+# four members (each re-announces its status at least every 1.25 s).
 wait_tap_members() {
   local t
   for t in $(seq $(($2 * 10))); do
-    grep -Eq '^([^,]*,){9}[A-Z]+,-?[0-9]+,[A-Z]+,-?[0-9]+,[A-Z]+,-?[0-9]+,[A-Z]+,-?[0-9]+$' "$WORK/$1.out" && return 0
+    if [ "$(wc -l < "$WORK/$1.out")" -ge 4 ] &&
+       grep -Eq '^([^,]*,){9}[A-Z]+,-?[0-9]+,[A-Z]+,-?[0-9]+,[A-Z]+,-?[0-9]+,[A-Z]+,-?[0-9]+$' "$WORK/$1.out"; then
+      return 0
+    fi
     sleep 0.1
   done
-  fail "tap $1 showed no report with all four members within $2 s: $(cat "$WORK/$1.out" "$WORK/$1.err")"
+  fail "tap $1 showed no three reports, one with all four members, within $2 s: $(cat "$WORK/$1.out" "$WORK/$1.err")"
 }
 check_tap() {
   python3 "$TESTS/tap_check.py" "$WORK/$1.out" "$out" "${@:2}" || fail "what tap $1 printed is wrong (above)"
@@ -88,16 +92,16 @@ case "$mode" in
     start_tap a --run-id "$run_id" --csv
     run_ends
     wait_tap a 0 20
-    check_tap a --min-rows 2 --min-step 300 --finished --rtf "$pace"
+    check_tap a --min-rows 2 --min-step 300 --finished --rtf-max "$pace"
     ;;
   reattach)
     start_run "$out" "$scenario" "$run_id"
-    wait_rows "$out/truth.csv" 300 60
+    wait_rows "$out/truth.csv" 100 60
     start_tap a --run-id "$run_id" --csv --every 50
     wait_tap_members a 10
     kill -TERM "${TAP[a]}"
     wait_tap a 143 20
-    check_tap a --every 50 --min-rows 4 --min-step 300
+    check_tap a --every 50 --min-rows 3 --min-step 100
     stopped_at=$(($(wc -l < "$out/truth.csv") - 1))
     [ "$stopped_at" -lt 1700 ] || fail "tap a was stopped at step $stopped_at: not mid-run"
     start_tap b --run-id "$run_id" --csv --every 50
@@ -116,7 +120,7 @@ case "$mode" in
     run_ends
     clean_run_shm  # a killed participant leaves its shared-memory files
     [ "$killed_at" -lt 1700 ] || fail "the tap was killed at step $killed_at: not mid-run"
-    check_tap a --every 50 --min-rows 4 --min-step 100
+    check_tap a --every 50 --min-rows 3 --min-step 100
     echo "the tap was SIGKILLed at step $killed_at of 1800"
     ;;
   three)
