@@ -16,6 +16,7 @@ that is not finite is never handed on.
 
 Debian's python3-h5py and python3-numpy (deploy/setup.sh) live in /usr/bin/python3.
 """
+import io
 import json
 import os
 from dataclasses import dataclass
@@ -157,31 +158,41 @@ def _read_csv(path, name):
         raise RunFileError(f"{path}: empty (not even a header)")
     if not text.endswith("\n"):
         raise RunFileError(f"{path}: the last row is incomplete (no newline at the end)")
-    lines = text.split("\n")[:-1]
-    header = lines[0].split(",")
-    rows = [line.split(",") for line in lines[1:]]
-    for number, row in enumerate(rows):
-        if len(row) != len(header):
-            raise RunFileError(f"{path}: line {number + 2} has {len(row)} fields, the header {len(header)}")
-    columns = {}
-    for index, column in enumerate(header):
-        texts = [row[index] for row in rows]
-        dtype = np.int64 if column == "step" else np.float64
+    header_line, body = text.split("\n", 1)
+    header = header_line.split(",")
+    if header[:2] != ["step", "t"]:
+        raise RunFileError(f"{path}: the header is {header_line!r}, expected step,t first")
+    units = {c: _csv_unit(path, c) for c in header}
+    # numpy's C parser reads the same doubles as float() (the test checks it) at 5x its speed,
+    # but skips blank lines and names no column: any doubt goes to the slow scan that says what is wrong.
+    values = np.empty((0, len(header)))
+    if body:
         try:
-            columns[column] = np.array(texts, dtype=dtype)
+            values = np.loadtxt(io.StringIO(body), delimiter=",", dtype=np.float64, ndmin=2, comments=None)
         except ValueError:
-            bad = next(i for i, s in enumerate(texts) if not _parses(s, dtype))
-            raise RunFileError(f"{path}: line {bad + 2}, column {column}: {texts[bad]!r} is not "
-                               f"{'an integer' if dtype is np.int64 else 'a number'}") from None
-    return _checked(path, name, columns, {c: _csv_unit(path, c) for c in header})
+            raise _csv_problem(path, header, body) from None
+    with np.errstate(invalid="ignore"):  # a NaN step: the scan below names it
+        step = values[:, 0].astype(np.int64)
+    if "\n\n" in text or values.shape != (body.count("\n"), len(header)) or np.any(step != values[:, 0]):
+        raise _csv_problem(path, header, body)
+    columns = {c: (step if c == "step" else values[:, i].copy()) for i, c in enumerate(header)}
+    return _checked(path, name, columns, units)
 
 
-def _parses(text, dtype):
-    try:
-        (int if dtype is np.int64 else float)(text)
-        return True
-    except ValueError:
-        return False
+def _csv_problem(path, header, body):
+    """The first wrong row or field of a table numpy would not read, as an error."""
+    for number, line in enumerate(body.split("\n")[:-1]):
+        fields = line.split(",")
+        if len(fields) != len(header):
+            return RunFileError(f"{path}: line {number + 2} has {len(fields)} field{'s' * (len(fields) != 1)}, "
+                                 f"the header {len(header)}")
+        for column, field in zip(header, fields):
+            try:
+                int(field) if column == "step" else float(field)
+            except ValueError:
+                kind = "an integer" if column == "step" else "a number"
+                return RunFileError(f"{path}: line {number + 2}, column {column}: {field!r} is not {kind}")
+    return RunFileError(f"{path}: not a table of numbers")
 
 
 def _csv_unit(path, column):
