@@ -2,7 +2,7 @@
 
   analysis_test.py SOURCE_DIR BIN_DIR WORK_DIR CASE
 
-CASE: load_run_csv, compare_runs, bad_input, load_campaign. Each case makes its runs in
+CASE: load_run_csv, load_run_hdf5, compare_runs, bad_input, bad_hdf5, load_campaign. Each case makes its runs in
 WORK_DIR (emptied first) from tests/integration/scenarios/flight_short.yaml, varied; any
 failed check raises, naming what differs.
 """
@@ -80,6 +80,40 @@ def case_load_run_csv():
                 assert bits(values[step]) == bits(float(text)), \
                     f"{name}.{column} step {step}: {values[step]!r} is not the CSV's {text}"
     print(f"load_run(csv): {sum(len(run[n].columns) * len(run[n]) for n in run.tables)} values bit-equal to the CSV text")
+
+
+def same_tables(a, b):
+    """The tables of runs a and b hold the same columns, units and values, bit for bit."""
+    for name in gyro_results.TABLES:
+        ta, tb = a[name], b[name]
+        assert list(ta.columns) == list(tb.columns), f"{name}: {list(ta.columns)} against {list(tb.columns)}"
+        assert ta.units == tb.units == UNITS[name], f"{name}: units {ta.units} against {tb.units}"
+        for column in ta.columns:
+            x, y = ta[column], tb[column]
+            assert x.dtype == y.dtype and x.tobytes() == y.tobytes(), \
+                f"{name}.{column}: {a.source} of {a.path} and {b.source} of {b.path} differ"
+
+
+def case_load_run_hdf5():
+    both = make_run("both", "csv, hdf5")
+    run = gyro_results.load_run(both)
+    assert run.source == "hdf5", f"source {run.source!r} with run.h5 present"
+    from_csv = gyro_results.load_run(both, source="csv")
+    same_tables(run, from_csv)
+    assert run.summary == from_csv.summary
+    only = make_run("only", "hdf5")
+    assert not os.path.exists(os.path.join(only, "truth.csv")), "formats: [hdf5] wrote truth.csv"
+    same_tables(gyro_results.load_run(only), from_csv)
+    try:
+        gyro_results.load_run(only, source="csv")
+        raise AssertionError("source='csv' read a run without CSVs")
+    except gyro_results.RunFileError as e:
+        assert str(e) == os.path.join(only, "truth.csv") + ": missing", str(e)
+    same = compare(only, both, os.path.join(WORK, "only_both.png"))
+    assert same.returncode == 0 and f"A: {only} (hdf5)" in same.stdout, same.stdout + same.stderr
+    assert all(v == (0.0, 0, 0.0) for v in printed_differences(same.stdout).values()), same.stdout
+    print(f"load_run(hdf5): the CSVs' {sum(len(run[n].columns) * len(run[n]) for n in run.tables)} values, "
+          "bit for bit, with the contract's units")
 
 
 def compare(a, b, png):
@@ -173,6 +207,12 @@ def case_bad_input():
     cut_row = lambda t: t.replace("\n100,", "\n100,10,1e-3\n101,", 1)  # noqa: E731 a short row inserted
     bad = broken_copy(good, "short_row", lambda d: rewrite(torques(d), cut_row))
     expect_error(bad, torques(bad), "line 102 has 3 fields, the header 6")
+    blank = lambda t: t.replace("\n20,", "\n\n20,", 1)  # noqa: E731 numpy alone would skip it
+    bad = broken_copy(good, "blank", lambda d: rewrite(torques(d), blank))
+    expect_error(bad, torques(bad), "line 22 has 1 field, the header 6")
+    half = lambda t: t.replace("\n30,", "\n30.5,", 1)  # noqa: E731
+    bad = broken_copy(good, "half_step", lambda d: rewrite(torques(d), half))
+    expect_error(bad, torques(bad), "line 32, column step: '30.5' is not an integer")
     nan = lambda t: t.replace("\n7,0.7,", "\n7,nan,", 1)  # noqa: E731
     bad = broken_copy(good, "nan", lambda d: rewrite(torques(d), nan))
     expect_error(bad, torques(bad), "column t at step 7: nan is not finite")
@@ -185,6 +225,36 @@ def case_bad_input():
     summary = lambda d: os.path.join(d, "summary.json")  # noqa: E731
     bad = broken_copy(good, "nan_summary", lambda d: rewrite(summary(d), lambda t: t.replace('"wall_s": ', '"wall_s": NaN, "x": ', 1)))
     expect_error(bad, summary(bad), "NaN is not a finite number")
+
+
+def case_bad_hdf5():
+    import h5py
+    good = make_run("good", "hdf5")
+    h5 = lambda d: os.path.join(d, "run.h5")  # noqa: E731
+
+    def edit(name, change):
+        def apply(d):
+            with h5py.File(h5(d), "r+") as f:
+                change(f)
+        return broken_copy(good, name, apply)
+
+    bad = edit("unequal", lambda f: f["torques/m_z"].resize((f["torques/m_z"].shape[0] - 1,)))
+    expect_error(bad, h5(bad) + ": /torques: the columns have different lengths", "'m_z': 1800", "'t': 1801")
+    bad = edit("nan", lambda f: f["truth/alpha"].__setitem__(5, np.nan))
+    expect_error(bad, h5(bad) + ": /truth: column alpha at step 5: nan is not finite")
+    bad = edit("no_units", lambda f: f["vehicle/speed"].attrs.__delitem__("units"))
+    expect_error(bad, h5(bad) + ": /vehicle/speed: no units attribute")
+    bad = edit("no_group", lambda f: f.__delitem__("measurements"))
+    expect_error(bad, h5(bad) + ": no group /measurements")
+
+    def float32_t(f):
+        t = f["truth/t"][()]
+        del f["truth/t"]
+        f["truth"].create_dataset("t", data=t.astype(np.float32)).attrs["units"] = "s"
+    bad = edit("float32", float32_t)
+    expect_error(bad, h5(bad) + ": /truth/t: type float32, expected float64")
+    bad = broken_copy(good, "garbage", lambda d: os.truncate(h5(d), 1000))
+    expect_error(bad, h5(bad) + ": cannot be opened as HDF5")
 
 
 def case_load_campaign():
