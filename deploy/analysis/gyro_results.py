@@ -9,7 +9,7 @@
     runs = gr.load_campaign("campaigns/k-sweep")   # one row per run directory in it
 
 Both sources give the same arrays, bit for bit: the CSVs hold the shortest decimal that reads
-back exactly and Python's float() reads it back exactly; run.h5 holds the doubles. Anything
+back exactly, numpy reads it back exactly (the double float() reads), run.h5 holds the doubles. Anything
 wrong with the files (a missing file, a torn row, a non-number or NaN, columns of different
 lengths, steps not 0, 1, 2, ...) raises RunFileError naming the file and the problem: a value
 that is not finite is never handed on.
