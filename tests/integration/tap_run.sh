@@ -149,28 +149,42 @@ case "$mode" in
   malformed)
     INTRUDER="$BIN/../tests/gyro-intruder"
     [ -x "$INTRUDER" ] || fail "$INTRUDER not built"
+    declare -A expect=(
+      [role]="unknown role 7" [state]="unknown state 42" [step-negative]="step -5 "
+      [step-huge]="step 1000000000000 " [instance-empty]="instance '' of 0 characters"
+      [instance-control]="instance 'gyro-\\x1b[2J\\x1b]0;owned\\x07\\x0d\\x0aFAKE: ok\\x7f\\x01\\x1b[31m@evil:1'")
     start_tap a --run-id "$run_id" --csv --every 100
     sleep 1
     start_run "$out" "$scenario" "$run_id"
     wait_rows "$out/truth.csv" 100 60
     # Each malformed sample from a writer of its own, sent once the four members' status
-    # readers and the tap's have matched it (malformed_status.sh).
-    FASTRTPS_DEFAULT_PROFILES_FILE="$REPO/deploy/profiles/local.xml" "$INTRUDER" --domain "$DOMAIN" \
-      --run-id "$run_id" --duration 30 --readers 5 \
-      --status-malformed role,state,step-negative,step-huge,instance-empty,instance-control \
-      > "$WORK/intruder.log" 2>&1 || fail "gyro-intruder failed: $(cat "$WORK/intruder.log")"
+    # readers and the tap's have matched it (malformed_status.sh). Best effort: a sample the
+    # writer sends before the tap's reader has matched the writer in turn is lost (seen under
+    # a load of 10 on 2 cores), so the kinds the tap has not reported are sent again, by new
+    # writers, up to three times.
+    missing=(role state step-negative step-huge instance-empty instance-control)
+    for attempt in 1 2 3; do
+      kinds="$(IFS=,; echo "${missing[*]}")"
+      FASTRTPS_DEFAULT_PROFILES_FILE="$REPO/deploy/profiles/local.xml" "$INTRUDER" --domain "$DOMAIN" \
+        --run-id "$run_id" --duration 30 --readers 5 --status-malformed "$kinds" \
+        > "$WORK/intruder.$attempt.log" 2>&1 || fail "gyro-intruder failed: $(cat "$WORK/intruder.$attempt.log")"
+      sleep 0.5
+      left=()
+      for kind in "${missing[@]}"; do grep -qF -- "${expect[$kind]}" "$WORK/a.err" || left+=("$kind"); done
+      missing=("${left[@]}")
+      [ ${#missing[@]} -eq 0 ] && break
+      echo "attempt $attempt: the tap did not get ${missing[*]}"
+    done
     exited "${PID[logger]}" && fail "the run ended before every malformed sample was sent: not mid-run"
+    [ ${#missing[@]} -eq 0 ] || fail "the tap never reported ${missing[*]}: $(cat "$WORK/a.err")"
     run_ends
     wait_tap a 0 20 warnings
     check_tap a --every 100 --min-rows 10 --finished
     cat "$WORK/a.err"
-    for what in "unknown role 7" "unknown state 42" "step -5 " "step 1000000000000 " "instance '' of 0 characters" \
-                "instance 'gyro-\\x1b[2J\\x1b]0;owned\\x07\\x0d\\x0aFAKE: ok\\x7f\\x01\\x1b[31m@evil:1'"; do
-      grep -qF "topic 'gyrocosim/status': ignored a sample of writer " "$WORK/a.err" ||
-        fail "the tap does not name the topic and the sender"
-      grep -qF -- "$what" "$WORK/a.err" || fail "the tap does not report '$what'"
-    done
-    [ "$(grep -c warning "$WORK/a.err")" -eq 6 ] || fail "expected 6 warnings, one per malformed sender"
+    grep -v "^gyro-tap: warning: topic 'gyrocosim/status': ignored a sample of writer [0-9a-f]\{32\} (says it is '" \
+      "$WORK/a.err" && fail "the tap's stderr has other lines than its warnings (above)"
+    dup="$(grep -o "writer [0-9a-f]\{32\}" "$WORK/a.err" | sort | uniq -d)"
+    [ -z "$dup" ] || fail "the tap reported a sender twice: $dup"
     bad="$(LC_ALL=C grep -naP '[\x00-\x08\x0b-\x1f\x7f]' "$WORK/a.out" "$WORK/a.err" | head -n 3 | cat -v)" || true
     [ -z "$bad" ] || fail "the tap printed raw control characters (shown by cat -v): $bad"
     echo "the tap reported each malformed sample once, escaped, and watched the run to its end"
