@@ -115,11 +115,11 @@ int service_main(int argc, char** argv, msg::Role role, const char* program, con
     options = parse_options(argc, argv, logger);
   } catch (const std::invalid_argument& e) {
     std::cerr << program << ": " << e.what() << "\n" << usage(program, logger) << "\n";
-    return kExitFailed;
+    return kExitUsage;
   }
   config::Scenario scenario;
   try {
-    scenario = config::load_scenario(options.scenario_path, kRunSections);
+    scenario = config::load_scenario(options.scenario_path, config::kCosimSections);
   } catch (const config::ConfigError& e) {
     std::cerr << program << ": " << e.what() << "\n";
     return kExitFailed;
@@ -166,7 +166,7 @@ int service_main(int argc, char** argv, msg::Role role, const char* program, con
     } catch (const Interrupted& e) {
       std::cerr << program << ": " << e.what() << session->progress_note() << "\n";
       session->announce_failure(std::string(program) + ": " + e.what(), false);
-      return 128 + e.signal_number();
+      return kExitSignalBase + e.signal_number();
     } catch (const std::exception& e) {
       std::cerr << program << ": " << e.what() << session->progress_note() << "\n";
       session->announce_failure(std::string(program) + ": " + e.what(), false);

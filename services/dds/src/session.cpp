@@ -318,7 +318,7 @@ void Session::settle(std::chrono::milliseconds wait) noexcept {
 void Session::poll() {
   keep_alive();
   if (int sig = pending_signal()) {
-    arm_exit_watchdog(128 + sig);
+    arm_exit_watchdog(kExitSignalBase + sig);
     throw Interrupted(sig);
   }
   take_status();

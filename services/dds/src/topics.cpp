@@ -2,6 +2,8 @@
 
 #include <array>
 
+#include "gyrocosim/federation/status.hpp"
+
 namespace gyrocosim::dds {
 
 namespace {
@@ -114,27 +116,14 @@ model::Measurement from_msg(const msg::Measurement& m) { return from_msg_of(kMea
 StepRecord from_msg(const msg::Record& m) { return from_msg_of(kRecord, m); }
 model::Torques from_msg(const msg::Torques& m) { return from_msg_of(kTorques, m); }
 
+// The names are the protocol core's (one table); an unknown value gets a name too.
 const char* role_name(msg::Role role) {
-  switch (role) {
-    case msg::ROLE_TRAJECTORY: return "trajectory";
-    case msg::ROLE_PLANT: return "plant";
-    case msg::ROLE_CORRECTION: return "correction";
-    case msg::ROLE_LOGGER: return "logger";
-  }
-  return "(unknown role)";
+  return role <= msg::ROLE_LOGGER ? federation::role_name(static_cast<federation::Role>(role)) : "(unknown role)";
 }
 
 const char* state_name(msg::State state) {
-  switch (state) {
-    case msg::STATE_STARTING: return "starting";
-    case msg::STATE_READY: return "ready";
-    case msg::STATE_RUNNING: return "running";
-    case msg::STATE_DONE: return "done";
-    case msg::STATE_FINISHED: return "finished";
-    case msg::STATE_FAILED: return "failed";
-    case msg::STATE_STOPPED: return "stopped";
-  }
-  return "(unknown state)";
+  return state <= msg::STATE_STOPPED ? federation::state_name(static_cast<federation::State>(state))
+                                     : "(unknown state)";
 }
 
 }  // namespace gyrocosim::dds

@@ -28,10 +28,6 @@ struct Options {
 Options parse_options(int argc, char** argv, bool logger);
 std::string usage(const std::string& program, bool logger);
 
-// Sections every service needs (one set for all, so that all four accept the same files).
-inline constexpr unsigned kRunSections =
-    config::kGyrosphere | config::kCorrection | config::kVehicle | config::kCosim;
-
 struct ServiceContext {
   const config::Scenario& scenario;
   const Options& options;
