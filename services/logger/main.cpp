@@ -145,13 +145,13 @@ void run(dds::ServiceContext& context) {
 
   // How the run ended, into summary.json (after the tables are closed).
   auto write_failure = [&](const std::exception& e) {
-    tables->close();
-    record();
     // Interrupted also when a peer's report of its own SIGINT/SIGTERM came in first.
     const auto* error = dynamic_cast<const dds::Error*>(&e);
     const bool interrupted = (error != nullptr && error->code() == dds::Errc::interrupted) || dds::pending_signal() != 0;
     summary.status = interrupted ? "interrupted" : "failed";
     summary.error = e.what();
+    tables->close(summary.status, summary.error);
+    record();
     output::write_summary(dir, scenario, summary);
   };
   try {
@@ -160,14 +160,14 @@ void run(dds::ServiceContext& context) {
     // A refusal (a second logger, a run under way) must not touch the files; any other
     // start-up failure ends this run, and the run directory says so.
     if (e.code() != dds::Errc::refused) {
-      tables.emplace(dir);
+      tables.emplace(dir, scenario);
       write_failure(e);
     }
     throw;
   }
   // Only now, with this logger accepted into the run: a second logger that tries to join
   // a running run refuses itself in start() and so never truncates the files.
-  tables.emplace(dir);
+  tables.emplace(dir, scenario);
   const IdleFlush idle_flush(session, *tables);
   std::int64_t k = 0;
   try {

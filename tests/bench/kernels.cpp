@@ -141,14 +141,14 @@ void BM_TablesStep(benchmark::State& state) {
   const std::filesystem::path dir =
       std::filesystem::temp_directory_path() / ("gyro-bench-tables-" + std::to_string(::getpid()));
   std::filesystem::create_directories(dir);
-  auto tables = std::make_unique<output::RunTables>(dir.string());
+  auto tables = std::make_unique<output::RunTables>(dir.string(), scenario());
   std::size_t k = 0;
   model::GyroAngles x;
   for (auto _ : state) {
     if (k == loop.motion.size()) {  // keep the files small: start them again
       state.PauseTiming();
       tables->close();
-      tables = std::make_unique<output::RunTables>(dir.string());
+      tables = std::make_unique<output::RunTables>(dir.string(), scenario());
       k = 0;
       state.ResumeTiming();
     }

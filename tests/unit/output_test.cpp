@@ -49,7 +49,7 @@ TEST(Csv, NumbersReadBackExactly) {
 TEST(Csv, TablesHaveTheContractHeadersAndOneRowPerStep) {
   const fs::path dir = temp_dir();
   {
-    gyrocosim::output::RunTables t(dir.string());
+    gyrocosim::output::RunTables t(dir.string(), gyrocosim::config::Scenario{});
     for (int k = 0; k < 3; ++k) {
       t.truth(k, 0.1 * k, {1, 2, 3, 4});
       t.measurement(k, 0.1 * k, {5, 6, 7});

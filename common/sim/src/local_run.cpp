@@ -20,7 +20,7 @@ output::RunSummary run_local(const config::Scenario& scenario, const std::string
   const auto& g = scenario.gyrosphere;
   auto plant = model::make_plant(g.model, g.params, scenario.earth, g.initial, g.solver);
 
-  output::RunTables tables(out_dir);
+  output::RunTables tables(out_dir, scenario);
   output::AlphaTracker alpha;
   output::RunSummary summary;
   summary.mode = "local";
@@ -51,7 +51,7 @@ output::RunSummary run_local(const config::Scenario& scenario, const std::string
     summary.status = "failed";
     summary.error = e.what();
   }
-  tables.close();
+  tables.close(summary.status, summary.error);
   summary.samples_per_topic["records"] = summary.rows();  // as the distributed logger counts: one per step
   summary.alpha = alpha.stats();
   summary.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count();

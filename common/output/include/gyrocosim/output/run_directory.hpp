@@ -1,6 +1,7 @@
 #pragma once
 // The run directory contract: truth.csv, measurements.csv, torques.csv, vehicle.csv,
-// summary.json and plots. Other tools and the tests read it.
+// run.h5, summary.json and plots. Other tools and the tests read it.
+#include <array>
 #include <cstdint>
 #include <map>
 #include <memory>
@@ -11,22 +12,28 @@
 #include "gyrocosim/config/scenario.hpp"
 #include "gyrocosim/model/types.hpp"
 #include "gyrocosim/output/csv_writer.hpp"
+#include "gyrocosim/output/run_h5.hpp"
 
 namespace gyrocosim::output {
 
-// The four tables of a run, one writer each.
+// The four tables of a run, into the CSV files and run.h5 as scenario.output says.
+// run.h5 never holds a row before the CSV does: each of its flushes first flushes the CSVs.
 class RunTables {
  public:
-  explicit RunTables(const std::string& dir);
+  RunTables(const std::string& dir, const config::Scenario& scenario);
+  ~RunTables();
   void truth(std::int64_t step, double t, const model::GyroAngles& x);
   void measurement(std::int64_t step, double t, const model::Measurement& m);
   void torques(std::int64_t step, double t, const model::Torques& m);
   void vehicle(std::int64_t step, double t, const model::VehicleState& v);
   void flush();
-  void close();
+  // status and error (completed | interrupted | failed, as summary.json) go into run.h5.
+  void close(const std::string& status = "completed", const std::string& error = {});
 
  private:
-  CsvWriter truth_, measurements_, torques_, vehicle_;
+  void row(std::size_t table, std::int64_t step, double t, std::initializer_list<double> values);
+  std::array<std::optional<CsvWriter>, 4> csv_;  // in the order of run_tables.cpp's kTables
+  std::unique_ptr<RunH5> h5_;
 };
 
 // Figures of merit for alpha (null where they do not apply, e.g. alpha_0 = 0).

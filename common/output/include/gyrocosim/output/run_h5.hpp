@@ -1,0 +1,60 @@
+#pragma once
+// run.h5: the run's tables in one HDF5 file (Debian's HDF5 C API), for h5py, MATLAB and
+// HDFView. One group per table, one 1-D dataset per column (the step int64, the others
+// float64, the same numbers as the CSVs), each with a `units` attribute; chunked,
+// shuffle + gzip level 1. The root carries the scenario name, the resolved configuration,
+// the scenario text, the program version, dt_ns, and status and error ("running" and ""
+// until close() writes how the run ended).
+// Crash safety: once its datasets exist the file is written in SWMR mode, so every flush()
+// leaves a file that a reader opens (h5py.File(path, "r", swmr=True)) with every row
+// flushed so far, even while the writer runs or after it was killed.
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "gyrocosim/config/scenario.hpp"
+
+namespace gyrocosim::output {
+
+struct Column {
+  const char* name;   // as in the CSV header
+  const char* units;  // the dataset's `units` attribute
+};
+struct TableSpec {
+  const char* name;              // the CSV's base name and the HDF5 group
+  std::vector<Column> columns;   // step and t first
+};
+
+class RunH5 {
+ public:
+  RunH5(const std::string& path, const config::Scenario& scenario, const std::vector<TableSpec>& tables);
+  ~RunH5();  // closes without writing a status (a writer that never reached close() leaves "running")
+  RunH5(const RunH5&) = delete;
+  RunH5& operator=(const RunH5&) = delete;
+
+  // Buffers one row of `table` (values: the columns after step and t).
+  void append(std::size_t table, std::int64_t step, double t, const double* values, std::size_t count);
+  // Whether a flush is due: 64 rows buffered in a table, or 100 ms since the last flush.
+  bool flush_due() const;
+  // Writes the buffered rows and flushes the file: a reader sees every row appended so far.
+  void flush();
+  // Flushes, closes, and writes status and error into the root's attributes.
+  void close(const std::string& status, const std::string& error);
+
+ private:
+  struct Table {
+    std::string name;
+    std::vector<std::int64_t> datasets;     // hid_t, one per column
+    std::vector<std::int64_t> steps;        // buffered rows
+    std::vector<std::vector<double>> values;  // t and the values, column by column
+    std::uint64_t written = 0;              // rows in the file
+  };
+  void close_ids() noexcept;
+
+  std::string path_;
+  std::int64_t file_ = -1;  // hid_t (hdf5.h stays out of this header)
+  std::vector<Table> tables_;
+  std::int64_t last_flush_ns_ = 0;
+};
+
+}  // namespace gyrocosim::output
