@@ -16,7 +16,8 @@ gyrocosim_library(laws gyrocosim::model gyrocosim::config ${CMAKE_DL_LIBS})
 gyrocosim_library(trajectory gyrocosim::model gyrocosim::config)
 gyrocosim_library(stability gyrocosim::model gyrocosim::config Eigen3::Eigen)
 find_package(HDF5 REQUIRED COMPONENTS C)  # run.h5
-gyrocosim_library(output gyrocosim::model gyrocosim::config HDF5::HDF5)
+# stability: summary.json carries the run's stability certificate (section 2 at every step).
+gyrocosim_library(output gyrocosim::model gyrocosim::config gyrocosim::stability HDF5::HDF5)
 target_compile_definitions(gyrocosim_output PRIVATE GYROCOSIM_VERSION="${GYROCOSIM_VERSION}")
 # The lockstep protocol's rules (no middleware: services/dds adapts them to Fast DDS).
 gyrocosim_library(federation)

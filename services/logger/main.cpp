@@ -118,10 +118,12 @@ void run(dds::ServiceContext& context) {
   summary.mode = "distributed";
   summary.steps = last;
   output::AlphaTracker alpha;
+  stability::CertificateTracker certificate(scenario);
   ProgressLine progress(context.options.progress, model::step_time_s(last, dt_ns));
   auto record = [&]() {
     summary.wall_s = std::chrono::duration<double>(Clock::now() - session.started_at()).count();
     summary.alpha = alpha.stats();
+    summary.certificate = certificate.certificate();
     summary.samples_per_topic = {{"records", records.received()}};
   };
 
@@ -138,6 +140,7 @@ void run(dds::ServiceContext& context) {
     tables->truth(k, t, r.truth);
     tables->torques(k, t, r.torques);
     alpha.add(t, r.truth.alpha);
+    certificate.add(t, r.vehicle);
     summary.last_step = k;
     session.step_done(k);
     return true;
@@ -211,7 +214,7 @@ void run(dds::ServiceContext& context) {
   record();
   output::write_summary(dir, scenario, summary);
   session.announce_finished(last);
-  output::make_plots(dir);
+  output::make_plots(dir, summary.certificate);
 }
 
 }  // namespace

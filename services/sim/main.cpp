@@ -53,7 +53,7 @@ int main(int argc, char** argv) {
       return gyrocosim::kExitOk;
     }
     const auto summary = gyrocosim::sim::run_local(scenario, out_dir);
-    if (plots) gyrocosim::output::make_plots(out_dir);
+    if (plots) gyrocosim::output::make_plots(out_dir, summary.certificate);
     std::printf("gyro-sim: %s: %lld steps, %.3f s simulated in %.3f s wall (%.0f steps/s); max |alpha| %.6g deg, final alpha %.6g deg\n",
                 scenario.name.c_str(), static_cast<long long>(summary.steps), summary.simulated_s(scenario.cosim.dt_ns), summary.wall_s,
                 summary.wall_s > 0 ? static_cast<double>(summary.steps) / summary.wall_s : 0.0,

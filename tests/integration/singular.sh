@@ -44,7 +44,7 @@ for c in "${cases[@]}"; do
 import json, sys
 sim, logger = (json.load(open(path)) for path in sys.argv[1:])
 keys = ["status", "steps", "rows", "last_step", "simulated_s", "samples_per_topic", "max_abs_alpha_deg",
-        "final_alpha_deg", "t_1e_s", "t_1pct_settle_s"]
+        "final_alpha_deg", "t_1e_s", "t_1pct_settle_s", "stability_certificate"]
 differ = [f"{k}: gyro-sim {sim[k]!r}, logger {logger[k]!r}" for k in keys if sim[k] != logger[k]]
 assert not differ, "; ".join(differ)
 assert 0 < sim["rows"] < sim["steps"] + 1, f"rows {sim['rows']} of a run that failed mid-way"

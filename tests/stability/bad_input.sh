@@ -73,5 +73,13 @@ case $case_name in
                     expect 1 "usage error" "--png: missing value" -- "$f" --png ;;
   two_scenarios)    write_scenario "$f"
                     expect 1 "usage error" "only one scenario" -- "$f" "$f" ;;
+  point_phi_90)     write_scenario "$f"
+                    expect 1 "usage error" "--point 90" "(-90, 90)" -- "$f" --point 90 0 0 ;;
+  point_missing_value) write_scenario "$f"
+                    expect 1 "usage error" "--point: missing value" -- "$f" --point 10 0 ;;
+  point_not_a_number) write_scenario "$f"
+                    expect 1 "usage error" "--point 6o0" -- "$f" --point 10 6o0 0 ;;
+  point_with_box)   write_scenario "$f"
+                    expect 1 "usage error" "--point" "no box" -- "$f" --point 10 0 0 --vn-max 100 ;;
   *) echo "unknown case $case_name"; exit 1 ;;
 esac

@@ -63,6 +63,20 @@ PY
   deterministic)
     "$bin" "$f" --json > "$tmp/a" && "$bin" "$f" --json > "$tmp/b" || fail "exit $?"
     cmp -s "$tmp/a" "$tmp/b" || fail "two runs differ" ;;
+  point)
+    # One point per call, as every run's certificate evaluates each step: inside the box, a
+    # polar point flying north (Delta fails) and one flying east beyond ~5652 m/s (Delta* fails).
+    for p in "0 0 0:true" "86 600 0:false" "86 -600 0:true" "0 0 6000:false"; do
+      # shellcheck disable=SC2086
+      "$bin" "$f" --point ${p%%:*} > "$tmp/out" 2> "$tmp/err" || fail "--point ${p%%:*}: exit $?: $(cat "$tmp/err")"
+      python3 - "$tmp/out" "${p##*:}" <<'PY' || fail "--point ${p%%:*}: $(cat "$tmp/out")"
+import json, sys
+d = json.load(open(sys.argv[1]))
+assert set(d) == {"holds", "a11", "delta", "a33_star", "delta_star"}, d
+assert d["holds"] is (sys.argv[2] == "true"), d
+assert d["holds"] == all(d[k] > 0 for k in ("a11", "delta", "a33_star", "delta_star")), d
+PY
+    done ;;
   *) echo "unknown case $case_name"; exit 1 ;;
 esac
 echo "ok [$case_name]"

@@ -158,7 +158,8 @@ TEST(Coverage, OnlyTheLawsOfSections2And3) {
   EXPECT_EQ(gs::section2_not_covered("single_rotor", gm::GyroModel::single_rotor), "");
   EXPECT_NE(gs::section2_not_covered("speed_uncorrected", gm::GyroModel::two_rotor), "");
   EXPECT_NE(gs::section2_not_covered("plugin", gm::GyroModel::two_rotor), "");
-  EXPECT_NE(gs::section2_not_covered("roitenberg1965", gm::GyroModel::single_rotor), "");
+  EXPECT_EQ(gs::section2_not_covered("roitenberg1965", gm::GyroModel::single_rotor), "");  // section 3
+  EXPECT_NE(gs::section2_not_covered("single_rotor", gm::GyroModel::two_rotor), "");
 }
 
 namespace {
@@ -232,7 +233,7 @@ TEST(CertificateTracker, KeepsTheFirstIntervalsAndCountsAll) {
   for (std::size_t k = 0; k < 2 * n; ++k) tracker.add(static_cast<double>(k), k % 2 ? at(86, 600, 0) : at(0, 0, 0));
   const gs::Certificate& c = tracker.certificate();
   EXPECT_EQ(c.intervals_outside, static_cast<std::int64_t>(n));
-  EXPECT_EQ(c.outside.size(), gs::CertificateTracker::kMaxIntervals);
+  ASSERT_EQ(c.outside.size(), gs::CertificateTracker::kMaxIntervals);
   EXPECT_EQ(c.steps_outside, static_cast<std::int64_t>(n));
   EXPECT_EQ(c.outside.back().from_t_s, 2.0 * gs::CertificateTracker::kMaxIntervals - 1);
 }

@@ -69,6 +69,7 @@ std::string summary_json(const config::Scenario& scenario, const RunSummary& r) 
     << ",\n  \"final_alpha_deg\": " << json_number(r.alpha.final_alpha_deg)
     << ",\n  \"t_1e_s\": " << json_number(r.alpha.t_1e_s)
     << ",\n  \"t_1pct_settle_s\": " << json_number(r.alpha.t_1pct_settle_s);
+  o << ",\n  \"stability_certificate\": " << stability::certificate_json(r.certificate);
   o << ",\n  \"configuration\": " << config::resolved_json(scenario) << ",\n  \"scenario_yaml\": "
     << json_quote(scenario.yaml_text) << "\n}\n";
   return o.str();

@@ -22,6 +22,7 @@ output::RunSummary run_local(const config::Scenario& scenario, const std::string
 
   output::RunTables tables(out_dir, scenario);
   output::AlphaTracker alpha;
+  stability::CertificateTracker certificate(scenario);
   output::RunSummary summary;
   summary.mode = "local";
   summary.steps = scenario.cosim.steps;
@@ -43,6 +44,7 @@ output::RunSummary run_local(const config::Scenario& scenario, const std::string
       tables.torques(k, t, tq);
       tables.vehicle(k, t, veh);
       alpha.add(t, x.alpha);
+      certificate.add(t, veh);
       summary.last_step = k;
       // Zero-order hold: the torques computed at t_k act over [t_k, t_k + dt).
       if (k < n) plant->advance(veh, tq, scenario.cosim.dt);
@@ -54,6 +56,7 @@ output::RunSummary run_local(const config::Scenario& scenario, const std::string
   tables.close(summary.status, summary.error);
   summary.samples_per_topic["records"] = summary.rows();  // as the distributed logger counts: one per step
   summary.alpha = alpha.stats();
+  summary.certificate = certificate.certificate();
   summary.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count();
   output::write_summary(out_dir, scenario, summary);
   if (summary.status == "failed") {

@@ -19,11 +19,11 @@ double as_rate(int j, double q) {
 }  // namespace
 
 std::string section2_not_covered(const std::string& law, model::GyroModel kind) {
+  // On the single rotor, (1.2)-(1.3) reduce to section 3's law whichever name the file gives.
   const bool single = kind == model::GyroModel::single_rotor;
-  if ((!single && law == "roitenberg1965") || (single && law == "single_rotor")) return "";
-  return "correction.law = " + law + " on the " + config::to_string(kind) +
-         " gyrosphere: section 2 analyses only the law (1.2)-(1.3) (roitenberg1965 on two_rotor, "
-         "its section-3 restriction single_rotor on single_rotor)";
+  if (law == "roitenberg1965" || (single && law == "single_rotor")) return "";
+  return "correction.law = " + law + ": section 2 analyses only the law (1.2)-(1.3) (roitenberg1965" +
+         (single ? ", or single_rotor" : "") + ")";
 }
 
 PointConditions evaluate_point(const Section2& model, double lat, double vn, double ve) {

@@ -13,6 +13,7 @@
 #include "gyrocosim/model/types.hpp"
 #include "gyrocosim/output/csv_writer.hpp"
 #include "gyrocosim/output/run_h5.hpp"
+#include "gyrocosim/stability/certificate.hpp"
 
 namespace gyrocosim::output {
 
@@ -69,6 +70,7 @@ struct RunSummary {
   double wall_s = 0.0;
   std::map<std::string, std::int64_t> samples_per_topic;
   AlphaStats alpha;
+  stability::Certificate certificate;  // stability_certificate, from the steps on disk
   std::int64_t last_step = -1;       // last step with every table row on disk
 
   // The rows written to each table: steps 0..last_step.
@@ -81,9 +83,11 @@ struct RunSummary {
 std::string summary_json(const config::Scenario& scenario, const RunSummary& summary);
 void write_summary(const std::string& dir, const config::Scenario& scenario, const RunSummary& summary);
 
-// PNG plots of alpha..delta and the torques against time, with gnuplot. Returns false
-// (and says why on stderr) when gnuplot is missing or fails: plots never fail a run.
-bool make_plots(const std::string& dir);
+// PNG plots of alpha..delta and the torques against time, with gnuplot; the intervals where
+// the run left the region of the conditions (2.19) (certificate.outside) shaded on each
+// panel, when there are any. Returns false (and says why on stderr) when gnuplot is missing
+// or fails: plots never fail a run.
+bool make_plots(const std::string& dir, const stability::Certificate& certificate);
 
 std::string program_version();
 

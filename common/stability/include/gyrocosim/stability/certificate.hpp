@@ -14,8 +14,8 @@
 namespace gyrocosim::stability {
 
 // Empty when section 2 analyses this law on this gyrosphere: the law (1.2)-(1.3)
-// (roitenberg1965) on the two-rotor gyrosphere, or its section-3 restriction (single_rotor)
-// on the single rotor. Otherwise why not (speed_uncorrected drops v from (1.2)-(1.3), so its
+// (roitenberg1965), or on the single rotor its section-3 restriction (single_rotor).
+// Otherwise why not (speed_uncorrected drops v from (1.2)-(1.3), so its
 // closed loop is not (1.7); a plugin is any law at all).
 std::string section2_not_covered(const std::string& law, model::GyroModel kind);
 
