@@ -164,7 +164,8 @@ def _read_csv(path, name):
         raise RunFileError(f"{path}: the header is {header_line!r}, expected step,t first")
     units = {c: _csv_unit(path, c) for c in header}
     # numpy's C parser reads the same doubles as float() (the test checks it) at 5x its speed,
-    # but skips blank lines and names no column: any doubt goes to the slow scan that says what is wrong.
+    # but skips blank lines (fewer rows than lines) and names no column: any doubt goes to the
+    # slow scan that says what is wrong.
     values = np.empty((0, len(header)))
     if body:
         try:
@@ -173,7 +174,7 @@ def _read_csv(path, name):
             raise _csv_problem(path, header, body) from None
     with np.errstate(invalid="ignore"):  # a NaN step: the scan below names it
         step = values[:, 0].astype(np.int64)
-    if "\n\n" in text or values.shape != (body.count("\n"), len(header)) or np.any(step != values[:, 0]):
+    if values.shape != (body.count("\n"), len(header)) or np.any(step != values[:, 0]):
         raise _csv_problem(path, header, body)
     columns = {c: (step if c == "step" else values[:, i].copy()) for i, c in enumerate(header)}
     return _checked(path, name, columns, units)
