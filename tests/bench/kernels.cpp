@@ -7,6 +7,8 @@
 //   BM_FormatRow      one CSV row (4 numbers) formatted to a string
 //   BM_TablesStep     the four rows of one step written through RunTables (real files,
 //                     the logger's and gyro-sim's output path; items/s = rows/s)
+//   BM_CertificateStep  the stability certificate's evaluation of (2.19) at one step's
+//                     vehicle state (CertificateTracker::add, as gyro-sim and the logger call it)
 // GYROCOSIM_BENCH_SCENARIO=FILE picks another scenario.
 #include <benchmark/benchmark.h>
 
@@ -25,6 +27,7 @@
 #include "gyrocosim/model/time.hpp"
 #include "gyrocosim/output/csv_writer.hpp"
 #include "gyrocosim/output/run_directory.hpp"
+#include "gyrocosim/stability/certificate.hpp"
 #include "gyrocosim/trajectory/trajectory.hpp"
 
 namespace {
@@ -168,6 +171,21 @@ void BM_TablesStep(benchmark::State& state) {
   state.SetItemsProcessed(static_cast<std::int64_t>(state.iterations()) * 4);
 }
 BENCHMARK(BM_TablesStep)->Unit(benchmark::kMicrosecond);
+
+void BM_CertificateStep(benchmark::State& state) {
+  const ClosedLoop& loop = closed_loop();
+  const std::int64_t dt_ns = scenario().cosim.dt_ns;
+  stability::CertificateTracker tracker(scenario());
+  std::size_t k = 0;
+  for (auto _ : state) {
+    if (k == loop.motion.size()) k = 0;
+    tracker.add(model::step_time_s(static_cast<std::int64_t>(k), dt_ns), loop.motion[k]);
+    ++k;
+  }
+  benchmark::DoNotOptimize(tracker.certificate().steps_outside);
+  if (!tracker.certificate().applies) state.SkipWithError("the certificate does not apply to this scenario's law");
+}
+BENCHMARK(BM_CertificateStep)->Unit(benchmark::kNanosecond);
 
 }  // namespace
 
