@@ -54,8 +54,7 @@ class ObserverReader {
     fdds::SampleInfo info;
     while (reader_->take_next_sample(&sample, &info) == dds::ReturnCode::RETCODE_OK) {
       if (!info.valid_data) continue;
-      federation::WriterId writer;
-      for (std::size_t i = 0; i < writer.bytes.size(); ++i) writer.bytes[i] = info.publication_handle.value[i];
+      const federation::WriterId writer = dds::writer_id(info.publication_handle);
       take(sample, writer);
     }
   }

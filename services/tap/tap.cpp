@@ -8,12 +8,18 @@
 #include <limits>
 #include <stdexcept>
 
+#include "gyrocosim/dds/command_line.hpp"
 #include "gyrocosim/dds/session.hpp"
 #include "gyrocosim/dds/topics.hpp"
 
 namespace gyrocosim::tap {
 
 namespace {
+
+using dds::parse_integer;
+using dds::parse_run_id;
+using dds::parse_seconds;
+using dds::value_of;
 
 using federation::Role;
 using federation::State;
@@ -26,58 +32,6 @@ constexpr double kSilentAfter_s = 3.0;       // members re-announce every 1.25 s
 constexpr double kGoneAfter_s = 10.0;        // list mode: a run whose members all went quiet
 const char* const kStatusTopicName = dds::kStatusTopic;
 const char* const kRecordsTopicName = dds::TopicTraits<msg::RecordBatch>::name;
-
-std::string value_of(int argc, char** argv, int& i) {
-  if (i + 1 >= argc) throw std::invalid_argument(std::string(argv[i]) + " needs a value");
-  return argv[++i];
-}
-
-long long parse_integer(const std::string& option, const std::string& text, long long lo, long long hi) {
-  std::size_t used = 0;
-  long long value = 0;
-  try {
-    value = std::stoll(text, &used, 10);
-  } catch (const std::exception&) {
-    used = 0;
-  }
-  if (text.empty() || used != text.size() || value < lo || value > hi) {
-    throw std::invalid_argument(option + " " + text + ": expected an integer in [" + std::to_string(lo) + ", " +
-                                std::to_string(hi) + "]");
-  }
-  return value;
-}
-
-std::uint64_t parse_run_id(const std::string& text) {
-  const bool hex = text.rfind("0x", 0) == 0 || text.rfind("0X", 0) == 0;
-  const std::string digits = hex ? text.substr(2) : text;
-  std::size_t used = 0;
-  unsigned long long value = 0;
-  try {
-    if (!digits.empty() && std::isxdigit(static_cast<unsigned char>(digits[0]))) {
-      value = std::stoull(digits, &used, hex ? 16 : 10);
-    }
-  } catch (const std::exception&) {
-    used = 0;
-  }
-  if (digits.empty() || used != digits.size()) {
-    throw std::invalid_argument("--run-id " + text + ": expected an unsigned 64-bit integer (decimal or 0x hex)");
-  }
-  return value;
-}
-
-double parse_seconds(const std::string& option, const std::string& text) {
-  std::size_t used = 0;
-  double value = 0;
-  try {
-    value = std::stod(text, &used);
-  } catch (const std::exception&) {
-    used = 0;
-  }
-  if (text.empty() || used != text.size() || !std::isfinite(value) || value <= 0) {
-    throw std::invalid_argument(option + " " + text + ": expected a positive number of seconds");
-  }
-  return value;
-}
 
 std::string format(const char* spec, ...) __attribute__((format(printf, 1, 2)));
 std::string format(const char* spec, ...) {
@@ -144,19 +98,6 @@ Options parse_options(int argc, char** argv) {
   return options;
 }
 
-federation::WireStatus to_wire(const msg::Status& s) {
-  federation::WireStatus w;
-  w.protocol_version = s.protocol_version();
-  w.run_id = s.run_id();
-  w.scenario_hash = s.scenario_hash();
-  w.role = static_cast<std::int64_t>(s.role());
-  w.state = static_cast<std::int64_t>(s.state());
-  w.step = s.step();
-  w.steps = s.steps();
-  w.instance = s.instance().to_string();
-  w.message = s.message().to_string();
-  return w;
-}
 
 Tap::Tap(const Options& options, std::ostream& out, std::ostream& err) : options_(options), out_(out), err_(err) {}
 
@@ -197,7 +138,7 @@ void Tap::bad(const char* topic, const federation::WriterId& writer, const std::
 }
 
 void Tap::on_status(const msg::Status& sample, const federation::WriterId& writer, double now_s) {
-  const federation::WireStatus wire = to_wire(sample);
+  const federation::WireStatus wire = dds::from_msg(sample);
   std::string sender = sender_name(writer);
   if (wire.instance.size() <= federation::kInstanceMax && sender.rfind("writer ", 0) == 0) {
     sender += " (says it is '" + federation::escaped(wire.instance) + "')";

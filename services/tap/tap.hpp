@@ -31,9 +31,6 @@ struct Options {
 Options parse_options(int argc, char** argv);
 std::string usage();
 
-// The wire's Status as the protocol core takes it (nothing trusted yet).
-federation::WireStatus to_wire(const msg::Status& sample);
-
 // What the tap knows and prints. Times are wall seconds since the tap started.
 class Tap {
  public:

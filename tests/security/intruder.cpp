@@ -355,6 +355,9 @@ int status_mode(const Options& o, Dds& dds) {
   wqos.liveliness().kind = fdds::MANUAL_BY_TOPIC_LIVELINESS_QOS;
   wqos.liveliness().lease_duration = eprosima::fastrtps::Duration_t(1, 0);
   wqos.liveliness().announcement_period = eprosima::fastrtps::Duration_t(0, 250000000);
+  // Kept until every kind is sent and then 1 s more: a reader drops the samples of a writer
+  // that leaves before it has taken them (an observer polls, it takes them late).
+  std::vector<fdds::DataWriter*> writers;
   for (const auto& kind : o.malformed) {
     gyrocosim::msg::Status sample = base;
     if (!o.spoof)
@@ -363,6 +366,7 @@ int status_mode(const Options& o, Dds& dds) {
     const std::string what = malform(kind, sample);
     fdds::DataWriter* writer = dds.publisher->create_datawriter(topic, wqos);
     if (writer == nullptr) throw std::runtime_error("creating a writer of gyrocosim/status failed");
+    writers.push_back(writer);
     fdds::PublicationMatchedStatus matched;
     do {
       check(writer->get_publication_matched_status(matched), "reading the writer's match status");
@@ -379,8 +383,9 @@ int status_mode(const Options& o, Dds& dds) {
         writer->wait_for_acknowledgments(eprosima::fastrtps::Duration_t(5, 0)) == ReturnCode::RETCODE_OK;
     std::cout << "sent " << kind << ": " << what << " (instance '" << printable(sample.instance().to_string())
               << "') acknowledged=" << (acknowledged ? 1 : 0) << std::endl;
-    check(dds.publisher->delete_datawriter(writer), "deleting the writer");
   }
+  std::this_thread::sleep_for(std::chrono::seconds(1));
+  for (fdds::DataWriter* writer : writers) check(dds.publisher->delete_datawriter(writer), "deleting a writer");
   return 0;
 }
 

@@ -6,68 +6,13 @@
 #include <stdexcept>
 
 #include "gyrocosim/config/error.hpp"
+#include "gyrocosim/dds/command_line.hpp"
 #include "gyrocosim/dds/error.hpp"
 #include "gyrocosim/dds/exit.hpp"
 #include "gyrocosim/dds/participant.hpp"
 #include "gyrocosim/model/time.hpp"
 
 namespace gyrocosim::dds {
-
-namespace {
-
-std::string value_of(int argc, char** argv, int& i) {
-  if (i + 1 >= argc) throw std::invalid_argument(std::string(argv[i]) + " needs a value");
-  return argv[++i];
-}
-
-long long parse_integer(const std::string& option, const std::string& text, long long lo, long long hi) {
-  std::size_t used = 0;
-  long long value = 0;
-  try {
-    value = std::stoll(text, &used, 10);
-  } catch (const std::exception&) {
-    used = 0;
-  }
-  if (used != text.size() || text.empty() || value < lo || value > hi) {
-    throw std::invalid_argument(option + " " + text + ": expected an integer in [" + std::to_string(lo) + ", " +
-                                std::to_string(hi) + "]");
-  }
-  return value;
-}
-
-std::uint64_t parse_run_id(const std::string& text) {
-  std::size_t used = 0;
-  unsigned long long value = 0;
-  try {
-    const bool hex = text.rfind("0x", 0) == 0 || text.rfind("0X", 0) == 0;
-    if (!text.empty() && text[0] != '-' && text[0] != '+' && text.find(' ') == std::string::npos) {
-      value = std::stoull(hex ? text.substr(2) : text, &used, hex ? 16 : 10);
-      if (hex) used += 2;
-    }
-  } catch (const std::exception&) {
-    used = 0;
-  }
-  if (used != text.size() || text.empty()) {
-    throw std::invalid_argument("--run-id " + text + ": expected an unsigned 64-bit integer (decimal or 0x hex)");
-  }
-  return value;
-}
-
-double parse_seconds(const std::string& option, const std::string& text) {
-  std::size_t used = 0;
-  double value = 0.0;
-  try {
-    value = std::stod(text, &used);
-  } catch (const std::exception&) {
-    used = 0;
-  }
-  if (used != text.size() || text.empty() || !std::isfinite(value) || value <= 0.0) {
-    throw std::invalid_argument(option + " " + text + ": expected a positive number of seconds");
-  }
-  return value;
-}
-
-}  // namespace
 
 std::string usage(const std::string& program, bool logger) {
   std::string text = "usage: " + program + " SCENARIO.yaml [--domain N] [--run-id ID] [--peer-timeout S]"

@@ -34,26 +34,6 @@ std::string make_instance(const std::string& program) {
   return instance.substr(0, 63);
 }
 
-federation::WriterId writer_id(const InstanceHandle& handle) {
-  federation::WriterId id;
-  for (std::size_t i = 0; i < id.bytes.size(); ++i) id.bytes[i] = handle.value[i];
-  return id;
-}
-
-federation::WireStatus from_wire(const msg::Status& s) {
-  federation::WireStatus w;
-  w.protocol_version = s.protocol_version();
-  w.run_id = s.run_id();
-  w.scenario_hash = s.scenario_hash();
-  w.role = static_cast<std::int64_t>(s.role());
-  w.state = static_cast<std::int64_t>(s.state());
-  w.step = s.step();
-  w.steps = s.steps();
-  w.instance = s.instance().to_string();
-  w.message = s.message().to_string();
-  return w;
-}
-
 federation::ProtocolConfig protocol_config(const SessionConfig& c, const std::string& instance) {
   federation::ProtocolConfig p;
   p.role = static_cast<federation::Role>(c.role);
@@ -268,7 +248,7 @@ void Session::take_status() {
     if (!info.valid_data) continue;
     const federation::WriterId writer = writer_id(info.publication_handle);
     if (writer == own) continue;
-    act(protocol_.on_status(from_wire(status), writer));
+    act(protocol_.on_status(from_msg(status), writer));
   }
 }
 
@@ -305,7 +285,7 @@ void Session::settle(std::chrono::milliseconds wait) noexcept {
     msg::Status status;
     fdds::SampleInfo info;
     while (status_reader_->take_next_sample(&status, &info) == ReturnCode::RETCODE_OK) {
-      if (info.valid_data) protocol_.note_after_failure(from_wire(status), writer_id(info.publication_handle));
+      if (info.valid_data) protocol_.note_after_failure(from_msg(status), writer_id(info.publication_handle));
     }
     if (listener_->pending()) {
       for (const auto& lost : listener_->drain()) protocol_.note_lost_after_failure(writer_id(lost.handle));

@@ -2,7 +2,6 @@
 
 #include <array>
 
-#include "gyrocosim/federation/status.hpp"
 
 namespace gyrocosim::dds {
 
@@ -115,6 +114,26 @@ model::Instruments from_msg(const msg::Instruments& m) { return from_msg_of(kIns
 model::Measurement from_msg(const msg::Measurement& m) { return from_msg_of(kMeasurement, m); }
 StepRecord from_msg(const msg::Record& m) { return from_msg_of(kRecord, m); }
 model::Torques from_msg(const msg::Torques& m) { return from_msg_of(kTorques, m); }
+
+federation::WireStatus from_msg(const msg::Status& s) {
+  federation::WireStatus w;
+  w.protocol_version = s.protocol_version();
+  w.run_id = s.run_id();
+  w.scenario_hash = s.scenario_hash();
+  w.role = static_cast<std::int64_t>(s.role());
+  w.state = static_cast<std::int64_t>(s.state());
+  w.step = s.step();
+  w.steps = s.steps();
+  w.instance = s.instance().to_string();
+  w.message = s.message().to_string();
+  return w;
+}
+
+federation::WriterId writer_id(const eprosima::fastrtps::rtps::InstanceHandle_t& handle) {
+  federation::WriterId id;
+  for (std::size_t i = 0; i < id.bytes.size(); ++i) id.bytes[i] = handle.value[i];
+  return id;
+}
 
 // The names are the protocol core's (one table); an unknown value gets a name too.
 const char* role_name(msg::Role role) {

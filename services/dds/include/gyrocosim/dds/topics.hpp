@@ -9,8 +9,11 @@
 #include <utility>
 #include <vector>
 
+#include <fastdds/rtps/common/InstanceHandle.h>
+
 #include "gyrocosim_topics.h"
 #include "gyrocosim_topicsPubSubTypes.h"
+#include "gyrocosim/federation/status.hpp"
 #include "gyrocosim/model/types.hpp"
 
 namespace gyrocosim::dds {
@@ -124,6 +127,11 @@ model::Instruments from_msg(const msg::Instruments& m);
 model::Measurement from_msg(const msg::Measurement& m);
 StepRecord from_msg(const msg::Record& m);
 model::Torques from_msg(const msg::Torques& m);
+
+// A Status sample as the protocol core takes it (nothing in it checked yet), and the
+// writer of a sample by its GUID.
+federation::WireStatus from_msg(const msg::Status& s);
+federation::WriterId writer_id(const eprosima::fastrtps::rtps::InstanceHandle_t& handle);
 
 const char* role_name(msg::Role role);
 const char* state_name(msg::State state);
