@@ -50,6 +50,12 @@ foreach(mode before midrun reattach kill three malformed)
   gyrocosim_integration_case(tap_${mode} tap_run ${domain} 120 ${mode})
   math(EXPR domain "${domain} + 1")
 endforeach()
+# run.h5 (domains 210-214): its contents, a SIGKILLed logger's file, the logger's failure path.
+set(domain 210)
+foreach(mode contents kill_logger failed)
+  gyrocosim_integration_case(h5_${mode} h5_run ${domain} 120 ${mode})
+  math(EXPR domain "${domain} + 1")
+endforeach()
 # Every program's usage error exits with the one code of exit_codes.hpp (no DDS).
 add_test(NAME integration.usage_errors
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/usage_errors.sh ${CMAKE_BINARY_DIR}/bin ${CMAKE_CURRENT_BINARY_DIR}/usage_errors)
