@@ -56,6 +56,8 @@ foreach(mode contents kill_logger failed)
   gyrocosim_integration_case(h5_${mode} h5_run ${domain} 120 ${mode})
   math(EXPR domain "${domain} + 1")
 endforeach()
+# The stability certificate, logger against gyro-sim (domains 215-219).
+gyrocosim_integration_test(certificate_distributed 215 120)
 # Every program's usage error exits with the one code of exit_codes.hpp (no DDS).
 add_test(NAME integration.usage_errors
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/usage_errors.sh ${CMAKE_BINARY_DIR}/bin ${CMAKE_CURRENT_BINARY_DIR}/usage_errors)
