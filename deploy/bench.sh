@@ -17,7 +17,9 @@
 #     service's peak RSS: linear, flat), and on 20,000 steps with the `local` profile and
 #     with the `secure` one (deploy/security/make-certs.sh material): what security costs;
 #     then the plant's step p50 with one gyro-tap attached against none, in alternated
-#     pairs of runs (30,000 steps; --quick 3,000): what an observer costs the loop.
+#     pairs of runs (30,000 steps; --quick 3,000): what an observer costs the loop;
+#     and the same for run.h5: CSV only against CSV + run.h5 (the logger's rows per
+#     CPU-second and the file's size too).
 #     Every run's files are compared with gyro-sim's.
 # Prints a table and writes FILE (default build/bench/bench.json; the work files go
 # beside it, in bench-work/). --quick: 10,000 steps, 2,000 round trips, short kernel
@@ -57,12 +59,12 @@ if [ "$quick" = 1 ]; then
   steps="${steps:-10000}" rtt_samples="${rtt_samples:-2000}" rtt_warmup=500
   kernel_args=(--benchmark_min_time=0.02 --benchmark_repetitions=1)
   local_repeats=1 scaling=(1000 10000 100000) cosim_scaling=(1000 10000) secure_steps=2000
-  tap_pairs=3 tap_steps=3000
+  tap_pairs=3 tap_steps=3000 h5_pairs=3 h5_steps=3000
 else
   steps="${steps:-108000}" rtt_samples="${rtt_samples:-20000}" rtt_warmup=2000
   kernel_args=(--benchmark_min_time=0.3 --benchmark_repetitions=5 --benchmark_report_aggregates_only=true)
   local_repeats=5 scaling=(10000 100000 1000000) cosim_scaling=(10000 100000 1000000) secure_steps=20000
-  tap_pairs=3 tap_steps=30000
+  tap_pairs=3 tap_steps=30000 h5_pairs=3 h5_steps=30000
 fi
 [[ "$steps" =~ ^[0-9]+$ ]] && [ "$steps" -ge 100 ] || die "--steps $steps: expected an integer >= 100"
 [[ "$rtt_samples" =~ ^[0-9]+$ ]] && [ "$rtt_samples" -ge 10 ] || die "--rtt-samples $rtt_samples: expected an integer >= 10"
@@ -438,6 +440,67 @@ for i in $(seq 1 "$tap_pairs"); do
 done
 rm -rf "$work/tap-bench.local"
 
+# What run.h5 costs: alternated pairs of $h5_steps-step runs writing the CSVs only
+# (output.formats [csv]) and CSV + run.h5 (the default), each timed by its plant; the logger's
+# rows per CPU-second of its own (what it sustains on a core of its own) and run.h5's size.
+h5_cosim() {
+  local tag="$1" formats="$2" f
+  cosim_scenario="$work/h5-bench.$formats.yaml" cosim_steps="$h5_steps"
+  cosim_run "$tag" "$work/$tag/step-times.txt"
+  for f in truth measurements torques vehicle; do
+    cmp -s "$work/h5-bench.local/$f.csv" "$work/$tag/run/$f.csv" || die "$tag: $f.csv differs from gyro-sim's"
+  done
+  python3 "$report" step-times "$work/$tag/step-times.txt" "gyro-plant GYROCOSIM_STEP_TIMES" "$work/$tag.steps.json"
+  cp "$work/$tag/logger.rusage.json" "$work/$tag.logger.rusage.json"
+  if [ "$formats" = hdf5 ]; then
+    stat -c %s "$work/$tag/run/run.h5" > "$work/$tag.h5-bytes.txt" || die "$tag: no run.h5"
+  else
+    [ ! -e "$work/$tag/run/run.h5" ] || die "$tag: output.formats [csv] wrote run.h5"
+  fi
+  rm -rf "$work/$tag/run"/*.csv "$work/$tag/run/run.h5" "$work/$tag/step-times.txt"
+  cosim_scenario="" cosim_steps=""
+}
+echo "bench.sh:       $h5_pairs pairs of $h5_steps-step runs writing the CSVs only and CSV + run.h5"
+python3 "$report" scenario "$base_scenario" "$h5_steps" "$work/h5-bench.hdf5.yaml"
+{ cat "$work/h5-bench.hdf5.yaml"; echo "output: {formats: [csv]}"; } > "$work/h5-bench.csv.yaml"
+"$bin/gyro-sim" "$work/h5-bench.csv.yaml" --out "$work/h5-bench.local" > "$work/h5-bench.local.log" 2>&1 ||
+  die "gyro-sim failed on $work/h5-bench.csv.yaml"
+for i in $(seq 1 "$h5_pairs"); do
+  if [ $((i % 2)) = 1 ]; then order=(csv hdf5); else order=(hdf5 csv); fi
+  for t in "${order[@]}"; do h5_cosim "h5-pair.$i.$t" "$t"; done
+done
+rm -rf "$work/h5-bench.local"
+
 cut -d' ' -f1-3 /proc/loadavg > "$work/loadavg-end.txt"
 python3 "$report" assemble "$work" "$out"
+# bench.json's HDF5 keys (the medians over the pairs; each pair kept in h5_pairs).
+python3 - "$work" "$out" "$h5_steps" <<'PY' || die "could not add the HDF5 figures to $out"
+import glob, json, os, statistics, sys
+work, out, steps = sys.argv[1], sys.argv[2], int(sys.argv[3])
+load = lambda p: json.load(open(os.path.join(work, p)))
+def logger_rows_per_cpu_s(tag):
+    r = load(f"{tag}.logger.rusage.json")
+    cpu = r["self_cpu_s"] if r["self_cpu_s"] >= 0 else r["user_s"] + r["sys_s"]
+    return 4 * (steps + 1) / cpu
+pairs = []
+for i in range(1, len(glob.glob(os.path.join(work, "h5-pair.*.hdf5.steps.json"))) + 1):
+    h5, csv = f"h5-pair.{i}.hdf5", f"h5-pair.{i}.csv"
+    pairs.append({"steps": steps, "h5_p50_us": load(f"{h5}.steps.json")["p50_us"],
+                  "noh5_p50_us": load(f"{csv}.steps.json")["p50_us"],
+                  "h5_logger_rows_per_cpu_s": logger_rows_per_cpu_s(h5),
+                  "noh5_logger_rows_per_cpu_s": logger_rows_per_cpu_s(csv),
+                  "h5_file_bytes": int(open(os.path.join(work, f"{h5}.h5-bytes.txt")).read())})
+m = lambda k: statistics.median(p[k] for p in pairs)
+data = json.load(open(out))
+data.update({"h5_step_p50_us": m("h5_p50_us"), "noh5_step_p50_us": m("noh5_p50_us"),
+             "h5_overhead_ratio": m("h5_p50_us") / m("noh5_p50_us"),
+             "h5_logger_rows_per_cpu_s": m("h5_logger_rows_per_cpu_s"),
+             "noh5_logger_rows_per_cpu_s": m("noh5_logger_rows_per_cpu_s"),
+             "h5_bytes_per_row": m("h5_file_bytes") / (4 * (steps + 1)), "h5_pairs": pairs})
+json.dump(data, open(out, "w"), indent=2)
+print(f"  run.h5, {len(pairs)} alternated pairs of {steps} steps: step p50 {data['h5_step_p50_us']:.1f} us against "
+      f"{data['noh5_step_p50_us']:.1f} us with the CSVs only (x {data['h5_overhead_ratio']:.2f}); the logger "
+      f"{data['h5_logger_rows_per_cpu_s']:.0f} rows per CPU-s with run.h5, {data['noh5_logger_rows_per_cpu_s']:.0f} without; "
+      f"run.h5 {data['h5_bytes_per_row']:.1f} bytes per row")
+PY
 echo "bench.sh: wrote $out"

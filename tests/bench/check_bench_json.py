@@ -8,7 +8,9 @@ import sys
 
 NUMBERS = ["dds_rtt_p50_us", "dds_rtt_p99_us", "cosim_step_mean_us", "cosim_steps_per_s", "cosim_rtf",
            "local_steps_per_s", "plant_step_us", "law_call_ns", "logger_rows_per_s",
-           "tap_step_p50_us", "notap_step_p50_us", "tap_overhead_ratio", "tap_cpu_percent"]
+           "tap_step_p50_us", "notap_step_p50_us", "tap_overhead_ratio", "tap_cpu_percent",
+           "h5_step_p50_us", "noh5_step_p50_us", "h5_overhead_ratio", "h5_logger_rows_per_cpu_s",
+           "noh5_logger_rows_per_cpu_s", "h5_bytes_per_row"]
 PER_STEP = ["cosim_step_p50_us", "cosim_step_p99_us"]
 PROCESSES = ["gyro-trajectory", "gyro-plant", "gyro-correction", "gyro-logger", "gyro-sim"]
 MACHINE = ["cpu_model", "cores", "kernel", "date"]
@@ -44,6 +46,11 @@ def main(path):
     if not isinstance(pairs, list) or not pairs or not all(
             finite_positive(p.get(k)) for p in pairs for k in ["tap_p50_us", "notap_p50_us"]):
         errors.append(f"tap_pairs = {pairs!r}: expected the alternated runs with and without a tap")
+    pairs = data.get("h5_pairs")
+    if not isinstance(pairs, list) or not pairs or not all(
+            finite_positive(p.get(k)) for p in pairs
+            for k in ["h5_p50_us", "noh5_p50_us", "h5_logger_rows_per_cpu_s", "noh5_logger_rows_per_cpu_s", "h5_file_bytes"]):
+        errors.append(f"h5_pairs = {pairs!r}: expected the alternated runs with and without run.h5")
     security = data.get("security")
     if not isinstance(security, dict) or not all(
             finite_positive(security.get(k)) for k in ["plain_step_us", "secure_step_us", "secure_over_plain"]):

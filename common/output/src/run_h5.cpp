@@ -16,10 +16,13 @@ namespace gyrocosim::output {
 namespace {
 static_assert(std::is_same_v<hid_t, std::int64_t>, "run_h5.hpp keeps hid_t as std::int64_t");
 
-// Rows per chunk = rows per flush: a steady flush writes whole chunks, each once. A flush
-// rewrites its table's last, partial chunk (in new file space: 4096-row chunks made the
-// default flight's file 20 MB, 64-row ones 1.4 MB, against 1.9 MB unfiltered).
-constexpr hsize_t kChunkRows = 64;
+// The file is flushed every 64 rows and whenever the logger waits, each time with a partial
+// last chunk per column. Partial chunks are stored unfiltered (H5D_CHUNK_DONT_FILTER_PARTIAL_
+// CHUNKS) and a chunk is compressed once, when full: compressing every partial chunk at every
+// flush (zlib's set-up alone per chunk) took twice the CPU (the default flight flushed every
+// 32 rows: 0.49 against 0.27 CPU-s; the CSVs alone 0.09). 1024 rows: 2.5 MB for that flight's
+// 9001 rows (the CSVs: 3.4 MB; 64-row chunks, all compressed, 1.9 MB).
+constexpr hsize_t kChunkRows = 1024;
 constexpr std::size_t kFlushRows = 64;                 // as CsvWriter
 constexpr std::int64_t kMaxFlushDelayNs = 100'000'000;  // 100 ms, as CsvWriter
 
@@ -93,6 +96,7 @@ hid_t create_column(hid_t group, const std::string& table, const Column& column,
   const Handle space{check(H5Screate_simple(1, &empty, &unlimited), "H5Screate_simple" + what, path), H5Sclose};
   const Handle dcpl{check(H5Pcreate(H5P_DATASET_CREATE), "H5Pcreate" + what, path), H5Pclose};
   check(H5Pset_chunk(dcpl.id, 1, &kChunkRows), "H5Pset_chunk" + what, path);
+  check(H5Pset_chunk_opts(dcpl.id, H5D_CHUNK_DONT_FILTER_PARTIAL_CHUNKS), "H5Pset_chunk_opts" + what, path);
   check(H5Pset_shuffle(dcpl.id), "H5Pset_shuffle" + what, path);
   check(H5Pset_deflate(dcpl.id, 1), "H5Pset_deflate" + what, path);
   const hid_t type = is_step ? H5T_STD_I64LE : H5T_IEEE_F64LE;

@@ -1,8 +1,8 @@
 #pragma once
 // run.h5: the run's tables in one HDF5 file (Debian's HDF5 C API), for h5py, MATLAB and
 // HDFView. One group per table, one 1-D dataset per column (the step int64, the others
-// float64, the same numbers as the CSVs), each with a `units` attribute; chunked,
-// shuffle + gzip level 1. The root carries the scenario name, the resolved configuration,
+// float64, the same numbers as the CSVs), each with a `units` attribute; chunked (1024
+// rows), shuffle + gzip level 1 for every full chunk. The root carries the scenario name, the resolved configuration,
 // the scenario text, the program version, dt_ns, and status and error ("running" and ""
 // until close() writes how the run ended).
 // Crash safety: once its datasets exist the file is written in SWMR mode, so every flush()
