@@ -24,6 +24,7 @@ static_assert(std::is_same_v<hid_t, std::int64_t>, "run_h5.hpp keeps hid_t as st
 // 9001 rows (the CSVs: 3.4 MB; 64-row chunks, all compressed, 1.9 MB).
 constexpr hsize_t kChunkRows = 1024;
 constexpr std::size_t kFlushRows = 64;                 // as CsvWriter
+constexpr std::uint64_t kReopenRows = 16384;            // all tables together: 4096 steps (reopen())
 constexpr std::int64_t kMaxFlushDelayNs = 100'000'000;  // 100 ms, as CsvWriter
 
 std::int64_t now_ns() {
@@ -90,6 +91,17 @@ hid_t file_access(const std::string& path) {
   return fapl;
 }
 
+// A chunk cache of one chunk, the one being filled (the default, 1 MB per dataset, keeps
+// chunks already written).
+hid_t dataset_access(const std::string& what, const std::string& path) {
+  const hid_t dapl = check(H5Pcreate(H5P_DATASET_ACCESS), "H5Pcreate" + what, path);
+  if (H5Pset_chunk_cache(dapl, 521, kChunkRows * sizeof(double), 1.0) < 0) {
+    H5Pclose(dapl);
+    check(-1, "H5Pset_chunk_cache" + what, path);
+  }
+  return dapl;
+}
+
 hid_t create_column(hid_t group, const std::string& table, const Column& column, bool is_step, const std::string& path) {
   const std::string what = "(" + table + "/" + column.name + ")";
   const hsize_t empty = 0, unlimited = H5S_UNLIMITED;
@@ -99,9 +111,10 @@ hid_t create_column(hid_t group, const std::string& table, const Column& column,
   check(H5Pset_chunk_opts(dcpl.id, H5D_CHUNK_DONT_FILTER_PARTIAL_CHUNKS), "H5Pset_chunk_opts" + what, path);
   check(H5Pset_shuffle(dcpl.id), "H5Pset_shuffle" + what, path);
   check(H5Pset_deflate(dcpl.id, 1), "H5Pset_deflate" + what, path);
+  const Handle dapl{dataset_access(what, path), H5Pclose};
   const hid_t type = is_step ? H5T_STD_I64LE : H5T_IEEE_F64LE;
-  const hid_t dataset =
-      check(H5Dcreate2(group, column.name, type, space.id, H5P_DEFAULT, dcpl.id, H5P_DEFAULT), "H5Dcreate2" + what, path);
+  const hid_t dataset = check(H5Dcreate2(group, column.name, type, space.id, H5P_DEFAULT, dcpl.id, dapl.id),
+                              "H5Dcreate2" + what, path);
   try {
     set_string(dataset, "units", column.units, path);
   } catch (...) {
@@ -131,7 +144,7 @@ RunH5::RunH5(const std::string& path, const config::Scenario& scenario, const st
     // zlib allocates and frees ~256 KB per chunk compressed; with glibc's default 128 KB trim
     // threshold each free gave the heap's top back to the kernel (brk, TLB flushes, page faults
     // on the next memset): the default flight took 8 s instead of 0.44 s.
-    mallopt(M_TRIM_THRESHOLD, 4 << 20);
+    mallopt(M_TRIM_THRESHOLD, 1 << 20);
   });
   try {
     {
@@ -154,6 +167,7 @@ RunH5::RunH5(const std::string& path, const config::Scenario& scenario, const st
                          H5Gclose};
       for (std::size_t c = 0; c < spec.columns.size(); ++c) {
         table.datasets.push_back(create_column(group.id, spec.name, spec.columns[c], c == 0, path));
+        table.columns.emplace_back(spec.columns[c].name);
       }
     }
     // Every object exists: from here on only the datasets grow, which SWMR allows.
@@ -217,6 +231,37 @@ void RunH5::flush() {
   }
   check(H5Fflush(file_, H5F_SCOPE_LOCAL), "H5Fflush", path_);
   last_flush_ns_ = now_ns();
+  if (table_rows() - rows_at_open_ >= kReopenRows) reopen();
+}
+
+std::uint64_t RunH5::table_rows() const {
+  std::uint64_t rows = 0;
+  for (const Table& table : tables_) rows += table.written;
+  return rows;
+}
+
+// HDF5 1.10 keeps the metadata of a file written in SWMR mode in its cache until the file is
+// closed (its flush dependencies pin it): memory grew by about 180 bytes per row (soak.one_hour:
+// the logger +5.9 MB in 36,000 steps). Closing and opening the file again for SWMR writing
+// every kReopenRows rows bounds it; readers keep reading across it.
+void RunH5::reopen() {
+  for (Table& table : tables_) {
+    for (hid_t dataset : table.datasets) check(H5Dclose(dataset), "H5Dclose", path_);
+    table.datasets.clear();
+  }
+  const hid_t file = file_;
+  file_ = -1;
+  check(H5Fclose(file), "H5Fclose", path_);
+  const Handle fapl{file_access(path_), H5Pclose};
+  file_ = check(H5Fopen(path_.c_str(), H5F_ACC_RDWR | H5F_ACC_SWMR_WRITE, fapl.id), "H5Fopen(SWMR write)", path_);
+  for (Table& table : tables_) {
+    for (const std::string& column : table.columns) {
+      const std::string name = "/" + table.name + "/" + column;
+      const Handle dapl{dataset_access("(" + name + ")", path_), H5Pclose};
+      table.datasets.push_back(check(H5Dopen2(file_, name.c_str(), dapl.id), "H5Dopen2(" + name + ")", path_));
+    }
+  }
+  rows_at_open_ = table_rows();
 }
 
 void RunH5::close(const std::string& status, const std::string& error) {

@@ -45,6 +45,7 @@ class RunH5 {
   struct Table {
     std::string name;
     std::vector<std::int64_t> datasets;     // hid_t, one per column
+    std::vector<std::string> columns;       // their names
     std::vector<std::int64_t> steps;        // buffered rows
     std::vector<std::vector<double>> values;  // t and the values, column by column
     std::uint64_t written = 0;              // rows in the file
@@ -55,6 +56,10 @@ class RunH5 {
   std::int64_t file_ = -1;  // hid_t (hdf5.h stays out of this header)
   std::vector<Table> tables_;
   std::int64_t last_flush_ns_ = 0;
+  std::uint64_t rows_at_open_ = 0;  // rows of all tables when the file was last opened
+
+  std::uint64_t table_rows() const;
+  void reopen();
 };
 
 }  // namespace gyrocosim::output
