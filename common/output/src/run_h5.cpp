@@ -234,6 +234,16 @@ void RunH5::flush() {
   if (table_rows() - rows_at_open_ >= kReopenRows) reopen();
 }
 
+void RunH5::close_file() {
+  for (Table& table : tables_) {
+    for (hid_t dataset : table.datasets) check(H5Dclose(dataset), "H5Dclose", path_);
+    table.datasets.clear();
+  }
+  const hid_t file = file_;
+  file_ = -1;
+  check(H5Fclose(file), "H5Fclose", path_);
+}
+
 std::uint64_t RunH5::table_rows() const {
   std::uint64_t rows = 0;
   for (const Table& table : tables_) rows += table.written;
@@ -245,13 +255,7 @@ std::uint64_t RunH5::table_rows() const {
 // the logger +5.9 MB in 36,000 steps). Closing and opening the file again for SWMR writing
 // every kReopenRows rows bounds it; readers keep reading across it.
 void RunH5::reopen() {
-  for (Table& table : tables_) {
-    for (hid_t dataset : table.datasets) check(H5Dclose(dataset), "H5Dclose", path_);
-    table.datasets.clear();
-  }
-  const hid_t file = file_;
-  file_ = -1;
-  check(H5Fclose(file), "H5Fclose", path_);
+  close_file();
   const Handle fapl{file_access(path_), H5Pclose};
   file_ = check(H5Fopen(path_.c_str(), H5F_ACC_RDWR | H5F_ACC_SWMR_WRITE, fapl.id), "H5Fopen(SWMR write)", path_);
   for (Table& table : tables_) {
@@ -267,13 +271,7 @@ void RunH5::reopen() {
 void RunH5::close(const std::string& status, const std::string& error) {
   if (file_ < 0) return;
   flush();
-  for (Table& table : tables_) {
-    for (hid_t dataset : table.datasets) check(H5Dclose(dataset), "H5Dclose", path_);
-    table.datasets.clear();
-  }
-  const hid_t file = file_;
-  file_ = -1;
-  check(H5Fclose(file), "H5Fclose", path_);
+  close_file();
   // SWMR allows no new attribute: the status goes in after the SWMR session, on the closed file.
   const Handle fapl{file_access(path_), H5Pclose};
   const hid_t reopened = check(H5Fopen(path_.c_str(), H5F_ACC_RDWR, fapl.id), "H5Fopen", path_);

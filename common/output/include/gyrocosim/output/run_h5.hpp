@@ -59,6 +59,7 @@ class RunH5 {
   std::uint64_t rows_at_open_ = 0;  // rows of all tables when the file was last opened
 
   std::uint64_t table_rows() const;
+  void close_file();  // every dataset, then the file; throws naming the call
   void reopen();
 };
 
