@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # gyro-tap, an observer, on a running co-simulation: it must never change or hold up the
 # run. tap_run.sh BIN DOMAIN WORK MODE, MODE one of
-#   before    a tap attached before an unpaced run (--every 100)
+#   before    a tap attached before the run (--every 100)
 #   midrun    a tap attached mid-run (once per second, with the real-time factor)
 #   reattach  a tap attached mid-run, stopped (SIGTERM) and attached again
 #   kill      a tap attached mid-run and SIGKILLed mid-run
@@ -14,17 +14,16 @@
 source "$(dirname "${BASH_SOURCE[0]}")/lib.sh"
 mode="${1:?usage: tap_run.sh BIN DOMAIN WORK before|midrun|reattach|kill|three}"
 
-scenario="$SCENARIOS/flight_short.yaml"
-if [ "$mode" != before ]; then
-  # 1800 steps at 40 x real time: 4.5 s, time for a tap to join (discovery takes up to a
-  # second here, more under load) and see every member (each re-announces itself every
-  # 1.25 s); 18 s at 10 x for two taps one after the other, 9 s at 20 x for the intruder.
-  pace=40
-  [ "$mode" = malformed ] && pace=20
-  [ "$mode" = reattach ] && pace=10
-  scenario="$WORK/paced.yaml"
-  edit_scenario "$SCENARIOS/flight_short.yaml" "$scenario" "pace: fast=>pace: $pace"
-fi
+# 1800 steps at 40 x real time: 4.5 s, time for a tap to join (discovery takes up to a second
+# here, more under load) and see every member (each re-announces itself every 1.25 s; a tap
+# that is there first still misses what a member said before its writer matched the tap's
+# best-effort reader: an unpaced run of 0.3 s showed no trajectory once in CI); 18 s at 10 x
+# for two taps one after the other, 9 s at 20 x for the intruder.
+pace=40
+[ "$mode" = malformed ] && pace=20
+[ "$mode" = reattach ] && pace=10
+scenario="$WORK/paced.yaml"
+edit_scenario "$SCENARIOS/flight_short.yaml" "$scenario" "pace: fast=>pace: $pace"
 "$BIN/gyro-sim" "$scenario" --out "$WORK/local" > "$WORK/local.log" 2>&1 || fail "gyro-sim: $(cat "$WORK/local.log")"
 run_id=$((RANDOM * 32768 + RANDOM + 1))   # small enough for the shell's printf
 out="$WORK/run"
