@@ -50,6 +50,7 @@
 #include <stdexcept>
 #include <string>
 #include <thread>
+#include <utility>
 #include <vector>
 
 #include "gyrocosim_topics.h"
@@ -355,9 +356,11 @@ int status_mode(const Options& o, Dds& dds) {
   wqos.liveliness().kind = fdds::MANUAL_BY_TOPIC_LIVELINESS_QOS;
   wqos.liveliness().lease_duration = eprosima::fastrtps::Duration_t(1, 0);
   wqos.liveliness().announcement_period = eprosima::fastrtps::Duration_t(0, 250000000);
-  // Kept until every kind is sent and then 1 s more: a reader drops the samples of a writer
-  // that leaves before it has taken them (an observer polls, it takes them late).
-  std::vector<fdds::DataWriter*> writers;
+  // Kept until every kind is sent, then each sample is written again every 100 ms for 1.5 s:
+  // a best-effort reader (an observer) drops a sample of a writer it has not matched yet
+  // (discovery is matched on each side on its own), and the samples of a writer that has
+  // left before it took them. The services warn once per writer, whatever it repeats.
+  std::vector<std::pair<fdds::DataWriter*, gyrocosim::msg::Status>> writers;
   for (const auto& kind : o.malformed) {
     gyrocosim::msg::Status sample = base;
     if (!o.spoof)
@@ -366,7 +369,7 @@ int status_mode(const Options& o, Dds& dds) {
     const std::string what = malform(kind, sample);
     fdds::DataWriter* writer = dds.publisher->create_datawriter(topic, wqos);
     if (writer == nullptr) throw std::runtime_error("creating a writer of gyrocosim/status failed");
-    writers.push_back(writer);
+    writers.emplace_back(writer, sample);
     fdds::PublicationMatchedStatus matched;
     do {
       check(writer->get_publication_matched_status(matched), "reading the writer's match status");
@@ -384,8 +387,11 @@ int status_mode(const Options& o, Dds& dds) {
     std::cout << "sent " << kind << ": " << what << " (instance '" << printable(sample.instance().to_string())
               << "') acknowledged=" << (acknowledged ? 1 : 0) << std::endl;
   }
-  std::this_thread::sleep_for(std::chrono::seconds(1));
-  for (fdds::DataWriter* writer : writers) check(dds.publisher->delete_datawriter(writer), "deleting a writer");
+  for (int again = 0; again < 15 && g_stop.load() == 0; ++again) {
+    std::this_thread::sleep_for(std::chrono::milliseconds(100));
+    for (auto& [writer, sample] : writers) writer->write(&sample);
+  }
+  for (auto& [writer, sample] : writers) check(dds.publisher->delete_datawriter(writer), "deleting a writer");
   return 0;
 }
 
