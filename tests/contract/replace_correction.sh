@@ -10,19 +10,26 @@ scenario="$SCENARIOS/flight_short.yaml"
 
 "$BIN/gyro-sim" "$scenario" --out "$WORK/local" > "$WORK/local.log" 2>&1 || fail "gyro-sim: $(cat "$WORK/local.log")"
 
+# start_standalone_run OUT SCENARIO: logger, plant and trajectory through their launch scripts,
+# the standalone correction computer in place of gyro-correction; sets out and run_id.
+start_standalone_run() {
+  out="$1"
+  local sc="$2"
+  mkdir -p "$out/logs"
+  run_id="$(new_run_id)"
+  PID=()
+  start logger "$out/logs/logger.log" "$sc" --domain "$DOMAIN" --run-id "$run_id" --out "$out"
+  start plant "$out/logs/plant.log" "$sc" --domain "$DOMAIN" --run-id "$run_id"
+  FASTRTPS_DEFAULT_PROFILES_FILE="$REPO/deploy/profiles/local.xml" \
+    "$BIN/gyro-standalone-correction" "$sc" --domain "$DOMAIN" --run-id "$run_id" > "$out/logs/correction.log" 2>&1 &
+  PID[correction]=$!
+  ALL_PIDS+=($!)
+  shm_track "$SHM_TRACK" "$!"
+  start trajectory "$out/logs/trajectory.log" "$sc" --domain "$DOMAIN" --run-id "$run_id"
+}
+
 # 1. The standalone correction computer in place of gyro-correction.
-out="$WORK/standalone"
-mkdir -p "$out/logs"
-run_id="$(new_run_id)"
-PID=()
-start logger "$out/logs/logger.log" "$scenario" --domain "$DOMAIN" --run-id "$run_id" --out "$out"
-start plant "$out/logs/plant.log" "$scenario" --domain "$DOMAIN" --run-id "$run_id"
-FASTRTPS_DEFAULT_PROFILES_FILE="$REPO/deploy/profiles/local.xml" \
-  "$BIN/gyro-standalone-correction" "$scenario" --domain "$DOMAIN" --run-id "$run_id" > "$out/logs/correction.log" 2>&1 &
-PID[correction]=$!
-ALL_PIDS+=($!)
-shm_track "$SHM_TRACK" "$!"
-start trajectory "$out/logs/trajectory.log" "$scenario" --domain "$DOMAIN" --run-id "$run_id"
+start_standalone_run "$WORK/standalone" "$scenario"
 wait_all 120
 for s in "${!CODE[@]}"; do
   [ "${CODE[$s]}" -eq 0 ] || { tail -n 20 "$out"/logs/*.log >&2; fail "$s exited with ${CODE[$s]}"; }
@@ -38,18 +45,7 @@ INTRUDER="$BIN/../tests/gyro-intruder"
 [ -x "$INTRUDER" ] || fail "$INTRUDER not built"
 paced="$WORK/paced.yaml"
 edit_scenario "$scenario" "$paced" "pace: fast=>pace: 8"
-out="$WORK/standalone-malformed"
-mkdir -p "$out/logs"
-run_id="$(new_run_id)"
-PID=()
-start logger "$out/logs/logger.log" "$paced" --domain "$DOMAIN" --run-id "$run_id" --out "$out"
-start plant "$out/logs/plant.log" "$paced" --domain "$DOMAIN" --run-id "$run_id"
-FASTRTPS_DEFAULT_PROFILES_FILE="$REPO/deploy/profiles/local.xml" \
-  "$BIN/gyro-standalone-correction" "$paced" --domain "$DOMAIN" --run-id "$run_id" > "$out/logs/correction.log" 2>&1 &
-PID[correction]=$!
-ALL_PIDS+=($!)
-shm_track "$SHM_TRACK" "$!"
-start trajectory "$out/logs/trajectory.log" "$paced" --domain "$DOMAIN" --run-id "$run_id"
+start_standalone_run "$WORK/standalone-malformed" "$paced"
 wait_rows "$out/truth.csv" 100 60
 code=0
 FASTRTPS_DEFAULT_PROFILES_FILE="$REPO/deploy/profiles/local.xml" "$INTRUDER" --domain "$DOMAIN" --run-id "$run_id" \
