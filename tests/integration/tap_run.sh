@@ -135,8 +135,11 @@ case "$mode" in
     wait_tap runs 143 20
     check_tap a --every 100 --min-rows 10 --finished
     id="$(printf '0x%016x' "$run_id")"
-    grep -Eq "^[0-9.]+,$id,4,[0-9]+,1800,trajectory:RUNNING;plant:RUNNING;correction:RUNNING;logger:RUNNING\$" \
-      "$WORK/runs.out" || fail "the runs' list never shows run $id with its four members running: $(cat "$WORK/runs.out")"
+    # Under way: each member RUNNING or already DONE (the trajectory runs ahead and may be DONE
+    # before the correction computer's first re-announcement; seen under ASan).
+    on='(RUNNING|DONE)'
+    grep -Eq "^[0-9.]+,$id,4,[0-9]+,1800,trajectory:$on;plant:$on;correction:$on;logger:RUNNING\$" \
+      "$WORK/runs.out" || fail "the runs' list never shows run $id with its four members under way: $(cat "$WORK/runs.out")"
     for role in trajectory plant correction logger; do
       grep -Eq "run $id  $role +(READY|RUNNING) +step -?[0-9]+ of 1800  gyro-$role@" "$WORK/status.out" ||
         fail "the status topic tap never shows the $role: $(cat "$WORK/status.out")"
