@@ -18,9 +18,10 @@ mode="${1:?usage: tap_run.sh BIN DOMAIN WORK before|midrun|reattach|kill|three}"
 # here, more under load) and see every member (each re-announces itself every 1.25 s; a tap
 # that is there first still misses what a member said before its writer matched the tap's
 # best-effort reader: an unpaced run of 0.3 s showed no trajectory once in CI); 18 s at 10 x
-# for two taps one after the other, 9 s at 20 x for the intruder.
+# for two taps one after the other, 9 s at 20 x for the intruder and for a tap joining at step
+# 300 (under ASan its discovery took so long that it saw one report before the end at 40 x).
 pace=40
-[ "$mode" = malformed ] && pace=20
+case "$mode" in malformed|midrun) pace=20 ;; esac
 [ "$mode" = reattach ] && pace=10
 scenario="$WORK/paced.yaml"
 edit_scenario "$SCENARIOS/flight_short.yaml" "$scenario" "pace: fast=>pace: $pace"
