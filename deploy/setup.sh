@@ -9,7 +9,10 @@ packages=(
   libeigen3-dev libsundials-dev libyaml-cpp-dev
   googletest libgtest-dev libbenchmark-dev
   gnuplot-nox iproute2 openssl procps python3
-  libhdf5-dev hdf5-tools python3-h5py python3-numpy python3-matplotlib
+  libhdf5-dev hdf5-tools python3-h5py python3-numpy python3-matplotlib python3-yaml
+  libtinyxml2-dev
+  munge slurmctld slurmd slurm-client
+  libcpp-httplib-dev chromium
 )
 
 # One dpkg-query for all packages (a call per package costs a second on a slow VM).
