@@ -11,7 +11,11 @@ endfunction()
 
 gyrocosim_library(model Eigen3::Eigen SUNDIALS::cvode_shared SUNDIALS::nvecserial_shared
                   SUNDIALS::sunmatrixdense_shared SUNDIALS::sunlinsoldense_shared)
-gyrocosim_library(config gyrocosim::model yaml-cpp)
+# tracks: the vehicle's kinematics below the scenario file (manoeuvring legs, NMEA and GPX
+# tracks), so that the scenario's checks and the trajectory use one copy of them.
+find_package(tinyxml2 REQUIRED)  # GPX
+gyrocosim_library(tracks gyrocosim::model tinyxml2::tinyxml2)
+gyrocosim_library(config gyrocosim::model gyrocosim::tracks yaml-cpp)
 gyrocosim_library(laws gyrocosim::model gyrocosim::config ${CMAKE_DL_LIBS})
 gyrocosim_library(trajectory gyrocosim::model gyrocosim::config)
 gyrocosim_library(stability gyrocosim::model gyrocosim::config Eigen3::Eigen)

@@ -55,11 +55,19 @@ std::string resolved_json(const Scenario& s) {
     o << ", \"vehicle\": {";
     if (!v.replay_path.empty()) {
       o << "\"replay\": " << json_quote(v.replay_path);
+    } else if (v.track) {
+      const auto& t = *v.track;
+      o << json_quote(t.format) << ": " << json_quote(t.path) << ", \"fixes\": " << t.fixes.size()
+        << ", \"max_gap\": " << n(t.max_gap) << ", \"track_duration\": " << n(t.duration()) << ", \"start_utc_s\": " << n(t.start_utc_s)
+        << ", \"speed_log_readings\": " << t.log.size() << ", \"skipped\": {\"checksum\": " << t.skipped.checksum
+        << ", \"void_fix\": " << t.skipped.void_fix << ", \"out_of_order\": " << t.skipped.out_of_order
+        << ", \"other\": " << t.skipped.other << "}";
     } else {
       o << "\"start\": {\"lat\": " << n(v.start_lat) << ", \"lon\": " << n(v.start_lon) << "}, \"legs\": [";
       for (std::size_t i = 0; i < v.legs.size(); ++i) {
         o << (i ? ", " : "") << "{\"duration\": " << n(v.legs[i].duration) << ", \"speed\": " << n(v.legs[i].speed)
-          << ", \"course\": " << n(v.legs[i].course) << "}";
+          << ", \"course\": " << n(v.legs[i].course) << ", \"turn_rate\": " << n(v.legs[i].turn_rate)
+          << ", \"acceleration\": " << n(v.legs[i].acceleration) << "}";
       }
       o << "]";
     }

@@ -1,10 +1,13 @@
 #include "gyrocosim/config/scenario.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <fstream>
 #include <sstream>
 
 #include "gyrocosim/config/error.hpp"
+#include "gyrocosim/model/time.hpp"
+#include "gyrocosim/tracks/leg.hpp"
 #include "yaml_reader.hpp"
 
 namespace gyrocosim::config {
@@ -12,6 +15,8 @@ namespace gyrocosim::config {
 namespace {
 
 using detail::MapReader;
+// cosim.steps while cosim.duration is `auto` and the track is not read yet.
+constexpr std::int64_t kAutoSteps = -1;
 using detail::Range;
 
 constexpr double kPi = 3.14159265358979323846;
@@ -107,10 +112,27 @@ void parse_stability(const MapReader& r, StabilityConfig& s) {
 }
 
 void parse_vehicle(const MapReader& r, VehicleConfig& v, const std::string& source_dir) {
+  const auto relative = [&](std::string path) { return !path.empty() && path[0] != '/' ? source_dir + path : path; };
+  const char* const sources[] = {"replay", "nmea", "gpx"};
+  int given = 0;
+  for (const char* key : sources) given += r.has(key) ? 1 : 0;
+  if (given > 1) r.fail("replay", "replay, nmea and gpx exclude each other (give one)");
   if (r.has("replay")) {
-    v.replay_path = r.text("replay");
-    if (!v.replay_path.empty() && v.replay_path[0] != '/') v.replay_path = source_dir + v.replay_path;
+    v.replay_path = relative(r.text("replay"));
     if (r.has("legs") || r.has("start")) r.fail("replay", "replay excludes 'start' and 'legs'");
+  } else if (r.has("nmea") || r.has("gpx")) {
+    const std::string key = r.has("nmea") ? "nmea" : "gpx";
+    if (r.has("legs") || r.has("start")) r.fail(key, key + " excludes 'start' and 'legs' (the track gives both)");
+    tracks::TrackOptions options;
+    // 10 s: ten missed fixes of a 1 Hz receiver; a longer gap is a hole, not noise.
+    options.max_gap = r.number_or("max_gap", options.max_gap, Range{0.0, 3600.0, true, false});
+    const std::string path = relative(r.text(key));
+    try {
+      v.track = std::make_shared<const tracks::Track>(key == "nmea" ? tracks::read_nmea(path, options)
+                                                                    : tracks::read_gpx(path, options));
+    } catch (const tracks::TrackError& e) {
+      r.fail(key, e.what());
+    }
   } else {
     const MapReader start = r.map("start");
     v.start_lat = start.number("lat_deg", detail::open(-90.0, 90.0)) * kDeg;
@@ -118,7 +140,7 @@ void parse_vehicle(const MapReader& r, VehicleConfig& v, const std::string& sour
     start.reject_unknown_keys();
     const YAML::Node legs = r.node("legs");
     if (!legs.IsDefined() || !legs.IsSequence() || legs.size() == 0) {
-      r.fail("legs", "must be a non-empty list of {duration, speed, course_deg}");
+      r.fail("legs", "must be a non-empty list of {duration, speed, course_deg[, turn_rate_deg_s, acceleration]}");
     }
   }
   if (r.has("instruments")) {
@@ -131,14 +153,36 @@ void parse_vehicle(const MapReader& r, VehicleConfig& v, const std::string& sour
   r.reject_unknown_keys();
 }
 
+// A leg after the first may omit speed and course: it starts as the previous leg ended.
 void parse_legs(const MapReader& r, const std::string* source, VehicleConfig& v) {
   const YAML::Node legs = r.node("legs");
   for (std::size_t i = 0; i < legs.size(); ++i) {
     const MapReader leg(legs[i], r.key_path("legs") + "[" + std::to_string(i) + "]", source);
     Leg l;
     l.duration = leg.number("duration", detail::positive());
-    l.speed = leg.number("speed", detail::non_negative());
-    l.course = leg.number("course_deg", Range{-360.0, 360.0, false, false}) * kDeg;
+    const Range speed = detail::non_negative(), course = Range{-360.0, 360.0, false, false};
+    if (i == 0 || leg.has("speed")) {
+      l.speed = leg.number("speed", speed);
+    } else {
+      const Leg& p = v.legs.back();
+      // Within rounding of 0 counts as 0: the previous leg was checked to end at v >= 0.
+      l.speed = std::max(0.0, p.speed + p.acceleration * p.duration);
+    }
+    if (i == 0 || leg.has("course_deg")) {
+      l.course = leg.number("course_deg", course) * kDeg;
+    } else {
+      const Leg& p = v.legs.back();
+      l.course = tracks::normalized_course(p.course + p.turn_rate * p.duration);
+    }
+    // 90 deg/s and 100 m/s^2 (10 g) bound what any vehicle here does; the quadrature's cost
+    // grows with the turn.
+    l.turn_rate = leg.number_or("turn_rate_deg_s", 0.0, Range{-90.0, 90.0, false, false}) * kDeg;
+    l.acceleration = leg.number_or("acceleration", 0.0, Range{-100.0, 100.0, false, false});
+    const double end_speed = l.speed + l.acceleration * l.duration;
+    if (end_speed < -1e-9 * std::max(1.0, l.speed)) {
+      leg.fail("acceleration", "value " + fmt(l.acceleration) + " m/s^2 takes the speed from " + fmt(l.speed) +
+                                   " to " + fmt(end_speed) + " m/s by the leg's end (allowed: speed >= 0 over the whole leg)");
+    }
     leg.reject_unknown_keys();
     v.legs.push_back(l);
   }
@@ -146,14 +190,19 @@ void parse_legs(const MapReader& r, const std::string* source, VehicleConfig& v)
 
 void parse_cosim(const MapReader& r, CosimConfig& c) {
   c.dt = r.number("dt", detail::positive());
-  c.duration = r.number("duration", detail::positive());
   c.dt_ns = to_ns(r, "dt", c.dt);
   if (c.dt_ns <= 0) r.fail("dt", "value " + fmt(c.dt) + " s is below 1 ns");
-  const std::int64_t duration_ns = to_ns(r, "duration", c.duration);
-  if (duration_ns % c.dt_ns != 0) {
-    r.fail("duration", "value " + fmt(c.duration) + " s is not a whole number of steps of dt = " + fmt(c.dt) + " s");
+  const YAML::Node duration = r.node("duration");
+  if (duration.IsScalar() && duration.Scalar() == "auto") {
+    c.steps = kAutoSteps;  // the recorded track's length, once the vehicle is read
+  } else {
+    c.duration = r.number("duration", detail::positive());
+    const std::int64_t duration_ns = to_ns(r, "duration", c.duration);
+    if (duration_ns % c.dt_ns != 0) {
+      r.fail("duration", "value " + fmt(c.duration) + " s is not a whole number of steps of dt = " + fmt(c.dt) + " s");
+    }
+    c.steps = duration_ns / c.dt_ns;
   }
-  c.steps = duration_ns / c.dt_ns;
   if (r.has("pace")) {
     const YAML::Node pace = r.node("pace");
     double factor = 0.0;
@@ -194,9 +243,29 @@ void parse_output(const MapReader& r, OutputConfig& o) {
   r.reject_unknown_keys();
 }
 
-// Checks that need several sections: legs cover the run, start on step boundaries,
-// and never take the latitude to +-90 deg.
-void check_vehicle_against_cosim(const MapReader& vehicle, const Scenario& s) {
+// Checks that need several sections: legs cover the run, start on step boundaries, and
+// never take the latitude to +-90 deg (anywhere inside a leg, not only at its ends); a track
+// covers the run.
+void check_vehicle_against_cosim(const MapReader& vehicle, const MapReader& cosim, Scenario& s) {
+  if (s.vehicle.track) {
+    const double length = s.vehicle.track->duration();
+    if (s.cosim.steps == kAutoSteps) {
+      s.cosim.steps = static_cast<std::int64_t>(std::floor(length * 1e9 / static_cast<double>(s.cosim.dt_ns)));
+      if (s.cosim.steps < 1) {
+        vehicle.fail(s.vehicle.track->format, "the track lasts " + fmt(length) + " s, less than one step of cosim.dt = " +
+                                                  fmt(s.cosim.dt) + " s");
+      }
+      s.cosim.duration = model::step_time_s(s.cosim.steps, s.cosim.dt_ns);
+    } else if (static_cast<double>(s.cosim.steps * s.cosim.dt_ns) > length * 1e9 + 0.5) {
+      vehicle.fail(s.vehicle.track->format, "the track lasts " + fmt(length) + " s but cosim.duration is " +
+                                                fmt(s.cosim.duration) + " s (allowed: at most the track's length, or auto)");
+    }
+    return;
+  }
+  if (s.cosim.steps == kAutoSteps) {
+    cosim.fail("duration", "value auto needs a recorded track (vehicle: {nmea: FILE} or {gpx: FILE}); "
+                           "otherwise a duration > 0 in seconds");
+  }
   if (!s.vehicle.replay_path.empty()) return;
   double lat = s.vehicle.start_lat;
   double covered = 0.0;
@@ -210,12 +279,13 @@ void check_vehicle_against_cosim(const MapReader& vehicle, const Scenario& s) {
       vehicle.fail("legs", key + ".duration: " + fmt(leg.duration) +
                                " s is not a whole number of steps of cosim.dt = " + fmt(s.cosim.dt) + " s");
     }
-    const double lat_end = lat + leg.speed * std::cos(leg.course) * leg.duration / s.earth.radius;
-    if (!(std::fabs(lat_end) < 90.0 * kDeg)) {
-      vehicle.fail("legs", key + ": the leg would take the latitude to " + fmt(lat_end / kDeg) +
+    const tracks::LegKinematics k{lat, leg.speed, leg.course, leg.acceleration, leg.turn_rate};
+    const double lat_max = tracks::leg_max_abs_latitude(k, s.earth.radius, leg.duration);
+    if (!(lat_max < 90.0 * kDeg)) {
+      vehicle.fail("legs", key + ": the leg would take the latitude to " + fmt(lat_max / kDeg) +
                                " deg (allowed |lat| < 90 deg)");
     }
-    lat = lat_end;
+    lat = tracks::leg_latitude(k, s.earth.radius, leg.duration);
     covered += leg.duration;
     covered_ns += whole;
   }
@@ -275,8 +345,8 @@ Scenario parse_scenario(const std::string& yaml_text, const std::string& source,
     if (s.present & kVehicle) {
       const MapReader vehicle = top.map("vehicle");
       parse_vehicle(vehicle, s.vehicle, directory_of(source));
-      if (s.vehicle.replay_path.empty()) parse_legs(vehicle, &s.source, s.vehicle);
-      if (s.present & kCosim) check_vehicle_against_cosim(vehicle, s);
+      if (s.vehicle.replay_path.empty() && !s.vehicle.track) parse_legs(vehicle, &s.source, s.vehicle);
+      if (s.present & kCosim) check_vehicle_against_cosim(vehicle, top.map("cosim"), s);
     }
   } catch (const YAML::Exception& e) {
     throw ConfigError(source + ":" + std::to_string(e.mark.line + 1) + ": " + e.msg);

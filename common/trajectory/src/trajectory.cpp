@@ -36,19 +36,31 @@ Trajectory::Trajectory(const config::Scenario& scenario)
     replay_ = read_vehicle_csv(v.replay_path, dt_ns_, steps_);
     return;
   }
+  if (v.track) {
+    track_ = v.track;  // its length against the run's was checked with the scenario
+    return;
+  }
   if (v.legs.empty()) throw config::ConfigError(scenario.source + ": vehicle.legs: must not be empty");
   model::VehicleState at_start;
   at_start.lat = v.start_lat;
   at_start.lon = v.start_lon;
   std::int64_t first = 0;
   for (const auto& leg : v.legs) {
-    at_start.speed = leg.speed;
-    at_start.course = std::fmod(leg.course + kTwoPi, kTwoPi);
-    at_start.vn = leg.speed * std::cos(leg.course);
-    at_start.ve = leg.speed * std::sin(leg.course);
-    legs_.push_back({first, at_start});
     const std::int64_t leg_steps = std::llround(leg.duration * 1e9) / dt_ns_;
-    at_start = fly(at_start, earth_, model::step_time_s(leg_steps, dt_ns_));
+    const double leg_s = model::step_time_s(leg_steps, dt_ns_);
+    if (leg.manoeuvre()) {
+      const tracks::LegKinematics k{at_start.lat, leg.speed, leg.course, leg.acceleration, leg.turn_rate};
+      legs_.push_back({first, at_start, tracks::LegMotion(k, at_start.lon, leg_s, earth_)});
+      legs_.back().state = legs_.back().motion->at(0.0);
+      at_start = legs_.back().motion->at(leg_s);
+    } else {
+      at_start.speed = leg.speed;
+      at_start.course = std::fmod(leg.course + kTwoPi, kTwoPi);
+      at_start.vn = leg.speed * std::cos(leg.course);
+      at_start.ve = leg.speed * std::sin(leg.course);
+      legs_.push_back({first, at_start, std::nullopt});
+      at_start = fly(at_start, earth_, leg_s);
+    }
     if (!(std::fabs(at_start.lat) < 1.5707963267948966)) {
       throw config::ConfigError(scenario.source + ": vehicle.legs: a leg would take the latitude to +-90 deg");
     }
@@ -62,11 +74,21 @@ Trajectory::Trajectory(const config::Scenario& scenario)
 
 model::VehicleState Trajectory::at(std::int64_t step) const {
   if (!replay_.empty()) return replay_.at(static_cast<std::size_t>(step));
+  if (track_) return tracks::sample_track(*track_, model::step_time_s(step, dt_ns_), earth_);
   // The leg flown over [t_k, t_k + dt): the last leg whose first step is <= k.
   std::size_t i = legs_.size() - 1;
   while (i > 0 && legs_[i].first_step > step) --i;
   const LegStart& leg = legs_[i];
-  return fly(leg.state, earth_, model::step_time_s(step - leg.first_step, dt_ns_));
+  const double elapsed = model::step_time_s(step - leg.first_step, dt_ns_);
+  if (leg.motion) return leg.motion->at(elapsed);
+  return fly(leg.state, earth_, elapsed);
+}
+
+model::Instruments Trajectory::instruments(std::int64_t step, const config::InstrumentErrors& errors) const {
+  model::VehicleState truth = at(step);
+  // A track's speed log (VHW, VBW) is what the correction computer's log reads.
+  if (track_) truth.speed = tracks::sample_log_speed(*track_, model::step_time_s(step, dt_ns_), truth.speed);
+  return trajectory::instruments(truth, errors);
 }
 
 model::Instruments instruments(const model::VehicleState& truth, const config::InstrumentErrors& errors) {

@@ -3,11 +3,13 @@
 // every program then reads the sections it needs from this struct.
 #include <cstdint>
 #include <map>
+#include <memory>
 #include <optional>
 #include <string>
 #include <vector>
 
 #include "gyrocosim/model/types.hpp"
+#include "gyrocosim/tracks/track.hpp"
 
 namespace gyrocosim::config {
 
@@ -36,10 +38,15 @@ struct StabilityConfig {
   double ve_max = 600.0;
 };
 
+// The speed and course at the leg's start (a leg that omits them starts as the previous one
+// ended; resolved here), changing at constant rates over the leg.
 struct Leg {
-  double duration = 0.0;  // [s], a whole number of communication steps
-  double speed = 0.0;     // [m/s], >= 0
-  double course = 0.0;    // [rad], from north, clockwise
+  double duration = 0.0;      // [s], a whole number of communication steps
+  double speed = 0.0;         // [m/s], >= 0 over the whole leg
+  double course = 0.0;        // [rad], from north, clockwise
+  double turn_rate = 0.0;     // [rad/s], positive to starboard (clockwise)
+  double acceleration = 0.0;  // [m/s^2]
+  bool manoeuvre() const { return turn_rate != 0.0 || acceleration != 0.0; }
 };
 
 struct InstrumentErrors {
@@ -53,6 +60,9 @@ struct VehicleConfig {
   double start_lon = 0.0;  // [rad]
   std::vector<Leg> legs;
   std::string replay_path;  // a recorded vehicle.csv to play back instead of legs
+  // vehicle: {nmea: FILE} or {gpx: FILE}: a recorded track, read and checked at parse time
+  // (cosim.duration may be `auto`: the track's length).
+  std::shared_ptr<const tracks::Track> track;
   InstrumentErrors instruments;
 };
 
