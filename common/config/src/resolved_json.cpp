@@ -59,7 +59,7 @@ std::string resolved_json(const Scenario& s) {
       const auto& t = *v.track;
       o << json_quote(t.format) << ": " << json_quote(t.path) << ", \"fixes\": " << t.fixes.size()
         << ", \"max_gap\": " << n(t.max_gap) << ", \"track_duration\": " << n(t.duration()) << ", \"start_utc_s\": " << n(t.start_utc_s)
-        << ", \"speed_log_readings\": " << t.log.size() << ", \"skipped\": {\"checksum\": " << t.skipped.checksum
+        << ", \"speed_log_readings\": " << t.log.size() << ", \"skipped\": {\"invalid\": " << t.skipped.invalid
         << ", \"void_fix\": " << t.skipped.void_fix << ", \"out_of_order\": " << t.skipped.out_of_order
         << ", \"other\": " << t.skipped.other << "}";
     } else {

@@ -30,6 +30,7 @@ struct Fix {
   double vn = 0.0;    // [m/s]
   double ve = 0.0;    // [m/s]
   long line = 0;      // where it came from, for messages
+  bool has_velocity = false;  // GPX and a GGA without VTG: derived from the neighbours' positions
 };
 
 // A speed-log reading (NMEA VHW or VBW: speed through the water), at the time of the fix
@@ -41,10 +42,10 @@ struct LogSample {
 
 // What was left out, and why (summary.json's configuration shows it).
 struct Skipped {
-  long checksum = 0;      // a sentence whose checksum is wrong or missing, or a torn line
+  long invalid = 0;       // NMEA: a line that is not a whole sentence, or whose checksum is wrong or missing
   long void_fix = 0;      // RMC status V, GGA quality 0, VBW/VTG mode N: the receiver had no fix
   long out_of_order = 0;  // a fix whose time is not after the previous one's (duplicates included)
-  long other = 0;         // sentences this reader does not use (GSV, GSA, AIS, ...)
+  long other = 0;         // sentences this reader does not use (GSV, GSA, AIS, ...), GPX waypoints
 };
 
 struct Track {
