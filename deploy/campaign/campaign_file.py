@@ -168,7 +168,9 @@ def _compose(path, what):
     except yaml.YAMLError as e:
         mark = getattr(e, "problem_mark", None)
         where = f":{mark.line + 1}" if mark else ""
-        raise CampaignError(f"{path}{where}: not valid YAML ({getattr(e, 'problem', e)})") from None
+        context = getattr(e, "context_mark", None)
+        since = f"; {e.context} at line {context.line + 1}" if context and getattr(e, "context", None) else ""
+        raise CampaignError(f"{path}{where}: not valid YAML ({getattr(e, 'problem', e)}{since})") from None
     return text, node
 
 
@@ -333,6 +335,8 @@ def load(path):
     if not isinstance(scenario_rel, str) or not scenario_rel:
         f.fail(top["scenario"][1], "scenario", "must be the path of the base scenario file")
     scenario_path = os.path.normpath(os.path.join(os.path.dirname(os.path.abspath(path)), scenario_rel))
+    if not os.path.isfile(scenario_path):
+        f.fail(top["scenario"][1], "scenario", f"base scenario {scenario_path} not found (a path relative to this file)")
     mode = _choice(f, top["mode"][1], "mode", MODES) if "mode" in top else "distributed"
     seed = _integer(f, top["seed"][1], "seed", 0, 2 ** 63 - 1) if "seed" in top else 0
     design = _choice(f, top["design"][1], "design", DESIGNS) if "design" in top else "grid"

@@ -1,12 +1,12 @@
 #!/usr/bin/python3
 """One point of a campaign, the same way whichever engine runs it:
-    deploy/campaign/point.py CAMPAIGN_DIR INDEX [--domain N]
+    deploy/campaign/point.py CAMPAIGN_DIR INDEX --domain N --slots K
 (the local engine starts it for each point, a Slurm array task runs it with its task id).
 
 It takes the point's lock (points/<id>/.lock, held by every process of the run through an
 inherited descriptor, so no two runs ever write one directory, even after a killed runner),
 empties the directory but for scenario.yaml, runs the point (gyro-sim, or deploy/run.sh with the
-four services in a partition of their own on the given domain), and writes point.json last,
+four services in a partition of their own on the first free of K domains from N), and writes point.json last,
 atomically: its outcome, the reason of a failure, the metrics, the files' sizes. A directory
 without point.json is torn (killed mid-run) and is run again.
 """
@@ -22,10 +22,7 @@ import time
 
 HERE = os.path.dirname(os.path.abspath(__file__))
 REPO = os.path.dirname(os.path.dirname(HERE))
-sys.path.insert(0, os.path.join(REPO, "deploy", "analysis"))
-import gyro_results  # noqa: E402
-
-TABLES = gyro_results.TABLES
+TABLES = ("truth", "measurements", "torques", "vehicle")   # as gyro_results.TABLES (numpy: imported when needed)
 KEEP = ("scenario.yaml", ".lock")
 LOCK_WAIT_S = 120   # a previous run's processes still going (a killed runner's children stop on SIGTERM)
 
@@ -95,6 +92,8 @@ def metrics(directory, summary, user_metrics):
     """The built-in metrics (summary.json's) and the campaign file's own over truth.csv."""
     values = {k: summary.get(k) for k in ("max_abs_alpha_deg", "final_alpha_deg", "t_1e_s", "t_1pct_settle_s")}
     if user_metrics:
+        sys.path.insert(0, os.path.join(REPO, "deploy", "analysis"))
+        import gyro_results
         truth = gyro_results.load_run(directory)["truth"]
         t = truth["t"]
         for m in user_metrics:
@@ -137,23 +136,55 @@ def classify(mode, code, log_text, summary):
     return ("interrupted" if killed else "failed"), f"exit {code}: {error}"
 
 
-def run(campaign_dir, index, domain):
+def take_lock(paths):
+    """The descriptor of the first of these files this process could flock, waiting up to
+    LOCK_WAIT_S for one; None after that."""
+    fds = [os.open(p, os.O_RDWR | os.O_CREAT, 0o666) for p in paths]
+    deadline = time.monotonic() + LOCK_WAIT_S
+    while time.monotonic() < deadline:
+        for fd in fds:
+            try:
+                fcntl.flock(fd, fcntl.LOCK_EX | fcntl.LOCK_NB)
+                for other in fds:
+                    if other != fd:
+                        os.close(other)
+                return fd, paths[fds.index(fd)]
+            except BlockingIOError:
+                pass
+        time.sleep(0.2)
+    return None, None
+
+
+def domain_locks(domain, slots):
+    """One DDS domain per run at a time on a host: a distributed point takes the first free of
+    domains domain .. domain + slots - 1 (a host-wide lock file each). Why not every run on
+    one domain: deploy/run.sh removes the domain's shared-memory port files that no process
+    maps, at its start and end, and so can take the files of another run starting on that
+    domain at that moment (seen here: a run whose correction never discovered its trajectory).
+    The runs stay in partitions of their own run ids as well."""
+    return [os.path.join(os.environ.get("GYROCOSIM_LOCK_DIR", "/tmp"), f"gyrocosim-domain-{d}.lock")
+            for d in range(domain, domain + slots)]
+
+
+def run(campaign_dir, index, domain, slots):
     with open(os.path.join(campaign_dir, "plan.json"), encoding="utf-8") as f:
         plan = json.load(f)
     point = plan["points"][index]
     directory = point_dir(campaign_dir, point["id"])
-    lock = os.open(os.path.join(directory, ".lock"), os.O_RDWR | os.O_CREAT, 0o644)
-    deadline = time.monotonic() + LOCK_WAIT_S
-    while True:
-        try:
-            fcntl.flock(lock, fcntl.LOCK_EX | fcntl.LOCK_NB)
-            break
-        except BlockingIOError:
-            if time.monotonic() > deadline:
-                print(f"point.py: point {point['id']}: {directory} is still used by another run "
-                      f"after {LOCK_WAIT_S} s (see lsof {directory}/.lock)", file=sys.stderr)
-                return 1
-            time.sleep(0.2)
+    lock, _ = take_lock([os.path.join(directory, ".lock")])
+    if lock is None:
+        print(f"point.py: point {point['id']}: {directory} is still used by another run "
+              f"after {LOCK_WAIT_S} s (see lsof {directory}/.lock)", file=sys.stderr)
+        return 1
+    locks = [lock]
+    if plan["mode"] == "distributed":
+        domain_lock, path = take_lock(domain_locks(domain, slots))
+        if domain_lock is None:
+            print(f"point.py: point {point['id']}: domains {domain}..{domain + slots - 1} all busy for "
+                  f"{LOCK_WAIT_S} s (lock files {domain_locks(domain, slots)})", file=sys.stderr)
+            return 1
+        domain = int(path.rsplit("-", 1)[1].split(".")[0])
+        locks.append(domain_lock)
     for name in os.listdir(directory):
         if name not in KEEP:
             path = os.path.join(directory, name)
@@ -169,9 +200,10 @@ def run(campaign_dir, index, domain):
     begin = time.monotonic()
     started = time.time()
     with open(log_path, "wb") as log:
-        os.set_inheritable(lock, True)   # every process of the run holds the lock while it lives
+        for fd in locks:   # every process of the run holds the locks while it lives
+            os.set_inheritable(fd, True)
         child = subprocess.Popen(command, stdin=subprocess.DEVNULL, stdout=log, stderr=subprocess.STDOUT,
-                                 env=env, pass_fds=(lock,), preexec_fn=_die_with_parent)
+                                 env=env, pass_fds=tuple(locks), preexec_fn=_die_with_parent)
 
         def forward(signum, _frame):
             child.send_signal(signal.SIGTERM)
@@ -194,13 +226,14 @@ def run(campaign_dir, index, domain):
         if problem:
             status, reason = "failed", f"the run said it completed, but {problem}"
     record = {"point": point["id"], "index": index, "status": status, "reason": reason, "exit_code": code,
-              "wall_s": wall, "started_utc": time.strftime("%Y-%m-%dT%H:%M:%SZ", time.gmtime(started)),
-              "host": socket.gethostname(), "slurm_job": os.environ.get("SLURM_JOB_ID"),
+              "wall_s": wall, "started_utc": time.strftime("%Y-%m-%dT%H:%M:%S", time.gmtime(started)) + f".{int(started % 1 * 1000):03d}Z",
+              "host": socket.gethostname(), "slurm_task": (f"{os.environ['SLURM_ARRAY_JOB_ID']}_{os.environ.get('SLURM_ARRAY_TASK_ID')}"
+                                 if "SLURM_ARRAY_JOB_ID" in os.environ else None),
               "metrics": None, "files": None}
     if status == "completed":
         try:
             record["metrics"] = metrics(directory, summary, plan["metrics"])
-        except gyro_results.RunFileError as e:
+        except ValueError as e:   # gyro_results.RunFileError: a table it will not hand on
             record.update(status="failed", reason=f"metrics: {e}")
         record["files"] = table_sizes(directory)
     write_json(os.path.join(directory, "point.json"), record)
@@ -208,11 +241,10 @@ def run(campaign_dir, index, domain):
 
 
 def main(argv):
-    if len(argv) not in (2, 4) or (len(argv) == 4 and argv[2] != "--domain"):
-        print("usage: deploy/campaign/point.py CAMPAIGN_DIR INDEX [--domain N]", file=sys.stderr)
+    if len(argv) != 6 or argv[2] != "--domain" or argv[4] != "--slots":
+        print("usage: deploy/campaign/point.py CAMPAIGN_DIR INDEX --domain N --slots K", file=sys.stderr)
         return 1
-    domain = int(argv[3]) if len(argv) == 4 else 0
-    return run(argv[0], int(argv[1]), domain)
+    return run(argv[0], int(argv[1]), int(argv[3]), int(argv[5]))
 
 
 if __name__ == "__main__":

@@ -1,6 +1,7 @@
 """What a campaign produces from its points' point.json: campaign.csv, campaign.h5, stats.json,
 the printed table and the plots (PNG, matplotlib's Agg backend: no display needed)."""
 import csv
+import hashlib
 import json
 import math
 import os
@@ -183,5 +184,12 @@ def write_all(campaign_dir, plan):
     write_h5(os.path.join(campaign_dir, "campaign.h5"), plan, table)
     stats = statistics(plan, table)
     write_json(os.path.join(campaign_dir, "stats.json"), stats)
-    plots(os.path.join(campaign_dir, "plots"), plan, table)
+    # The plots take seconds (matplotlib): drawn again only when campaign.csv changed.
+    with open(os.path.join(campaign_dir, "campaign.csv"), "rb") as f:
+        digest = hashlib.sha256(f.read()).hexdigest()
+    stamp = os.path.join(campaign_dir, "plots", ".campaign.csv.sha256")
+    if not os.path.exists(stamp) or open(stamp).read() != digest:
+        plots(os.path.join(campaign_dir, "plots"), plan, table)
+        with open(stamp, "w") as f:
+            f.write(digest)
     return stats

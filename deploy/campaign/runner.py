@@ -10,6 +10,7 @@ import argparse
 import fcntl
 import json
 import os
+import re
 import shlex
 import shutil
 import signal
@@ -83,6 +84,11 @@ def plan_of(campaign):
             "points": [{"index": p.index, "id": p.id, "values": p.values} for p in campaign.points]}
 
 
+def reader_key(key):
+    """A dotted key as the scenario's reader names it: vehicle.legs.1.speed -> vehicle.legs[1].speed."""
+    return re.sub(r"[.]([0-9]+)(?=[.]|$)", r"[\1]", key)
+
+
 def validate_points(campaign, directory, concurrency):
     """Every point's scenario through the scenario file's own reader (gyro-sim --print-lease
     reads and checks the whole file, starts nothing), several at once. Returns the errors."""
@@ -103,7 +109,8 @@ def validate_points(campaign, directory, concurrency):
             message = err.strip().replace("gyro-sim: configuration error: ", "")
             # The scenario's key, if swept, is where the campaign file sets it.
             where = [f"{campaign.path}:{pp.line} sets {pp.key} = {campaign_file.yaml_scalar(p.values[pp.key])}"
-                     for pp in campaign.parameters if f": {pp.key}:" in message]
+                     for pp in campaign.parameters
+                     if f": {pp.key}:" in message or f": {reader_key(pp.key)}:" in message]
             errors.append(f"point {p.id}: {message}" + (f" ({'; '.join(where)})" if where else ""))
     return errors
 
@@ -196,7 +203,8 @@ class Local:
             while pending and len(self.running) < self.concurrency:
                 i = pending.pop(0)
                 self.running[i] = subprocess.Popen(
-                    [sys.executable, os.path.join(point_mod.HERE, "point.py"), directory, str(i), "--domain", str(self.domain)],
+                    [sys.executable, os.path.join(point_mod.HERE, "point.py"), directory, str(i),
+                     "--domain", str(self.domain), "--slots", str(self.concurrency)],
                     stdin=subprocess.DEVNULL, preexec_fn=_die_with_parent)
             for i, proc in list(self.running.items()):
                 if proc.poll() is not None:
@@ -261,7 +269,7 @@ class Slurm:
         with open(script, "w") as f:
             f.write("#!/bin/bash\n# A task of the campaign's job array: the point of its task id.\n"
                     f"exec {shlex.quote(sys.executable)} {shlex.quote(os.path.join(point_mod.HERE, 'point.py'))} "
-                    f"{shlex.quote(directory)} \"$SLURM_ARRAY_TASK_ID\" --domain {self.domain}\n")
+                    f"{shlex.quote(directory)} \"$SLURM_ARRAY_TASK_ID\" --domain {self.domain} --slots {self.concurrency}\n")
         os.chmod(script, 0o755)
         command = ["sbatch", "--parsable", f"--array={array_ranges(sorted(todo))}%{self.concurrency}",
                    f"--job-name=campaign-{plan['name']}", f"--output={sdir}/%A_%a.out", "--cpus-per-task=1",
@@ -300,13 +308,14 @@ def main(argv):
                     help="points at once (default: the number of cores)")
     ap.add_argument("--resume", metavar="DIR", help="go on with the campaign in DIR")
     ap.add_argument("--retry-failed", action="store_true", help="with --resume: run the failed points again")
-    ap.add_argument("--domain", type=int, default=0, help="the DDS domain of distributed points (default 0)")
+    ap.add_argument("--domain", type=int, default=0, help="the first DDS domain of distributed points (default 0; N at once use N domains from it)")
     ap.add_argument("--sbatch-args", help="more sbatch options for the Slurm engine, e.g. '--partition=short'")
     args = ap.parse_args(argv)
     if not 1 <= args.concurrency <= 1024:
         ap.error(f"--concurrency {args.concurrency}: allowed an integer in [1, 1024]")
-    if not 0 <= args.domain <= 232:
-        ap.error(f"--domain {args.domain}: allowed an integer in [0, 232]")
+    if not 0 <= args.domain <= 232 - args.concurrency + 1:
+        ap.error(f"--domain {args.domain}: allowed an integer in [0, {232 - args.concurrency + 1}] "
+                 f"(distributed points use domains --domain .. --domain + --concurrency - 1)")
     if args.resume and args.out:
         ap.error("--out and --resume exclude each other (--resume DIR goes on in DIR)")
     if args.retry_failed and not args.resume:
