@@ -17,13 +17,15 @@ source "$here/launch/roles.sh"
 services=("${GYROCOSIM_ROLES[@]}")
 
 die() { echo "run.sh: $*" >&2; exit 1; }
-usage() { echo "usage: deploy/run.sh [SCENARIO.yaml] [--out DIR] [--domain N]" >&2; exit 1; }
+usage() { echo "usage: deploy/run.sh [SCENARIO.yaml] [--out DIR] [--domain N] [--monitor [PORT]]" >&2; exit 1; }
 
-scenario="" out="" domain=0
+scenario="" out="" domain=0 monitor_port="" monitor_pid=""
 while [ $# -gt 0 ]; do
   case "$1" in
     --out) [ $# -ge 2 ] || usage; out="$2"; shift 2 ;;
     --domain) [ $# -ge 2 ] || usage; domain="$2"; shift 2 ;;
+    # --monitor [PORT]: gyro-monitor's page of this run on 127.0.0.1:PORT (default 8080).
+    --monitor) monitor_port=8080; if [[ "${2:-}" =~ ^[0-9]+$ ]]; then monitor_port="$2"; shift; fi; shift ;;
     -h|--help) usage ;;
     -*) echo "run.sh: unknown option $1" >&2; usage ;;
     *) [ -z "$scenario" ] || die "more than one scenario: $scenario and $1"; scenario="$1"; shift ;;
@@ -123,8 +125,16 @@ if [ -n "$stale" ]; then
   rm -f $stale
 fi
 
+# --monitor: gyro-monitor stops with the run.
+stop_monitor() {
+  [ -n "$monitor_pid" ] || return 0
+  kill -TERM "$monitor_pid" 2>/dev/null || true
+  wait "$monitor_pid" 2>/dev/null || true
+  monitor_pid=""
+}
 on_signal() {
   trap - INT TERM
+  stop_monitor
   echo >&2
   echo "run.sh: interrupted: stopping the services" >&2
   stop_all
@@ -136,6 +146,16 @@ trap on_signal INT TERM
 
 echo "run.sh: scenario $scenario, domain $domain, run id $run_id"
 echo "run.sh: output $out"
+# --monitor: started first, so that its page shows the run from its start.
+if [ -n "$monitor_port" ]; then
+  "$here/launch/monitor.sh" --domain "$domain" --run-id "$run_id" --scenario "$scenario" \
+    --listen "127.0.0.1:$monitor_port" > "$logs/monitor.log" 2>&1 &
+  monitor_pid=$!
+  for t in $(seq 100); do grep -q '^gyro-monitor: http' "$logs/monitor.log" && break; exited "$monitor_pid" && break; sleep 0.05; done
+  grep '^gyro-monitor: http' "$logs/monitor.log" | sed 's/^gyro-monitor: /run.sh: live monitor at /' ||
+    { cat "$logs/monitor.log" >&2; die "gyro-monitor did not start (above)"; }
+  shm_track "$track" "$monitor_pid"
+fi
 common=(--domain "$domain" --run-id "$run_id")
 for i in "${!services[@]}"; do
   s="${services[$i]}"
@@ -183,6 +203,8 @@ for i in "${!pids[@]}"; do
   if [ -z "${codes[$i]:-}" ]; then c=0; wait "${pids[$i]}" 2>/dev/null || c=$?; codes[$i]=$c; fi
 done
 trap - INT TERM
+sleep "$([ -n "$monitor_pid" ] && echo 0.5 || echo 0)"  # the page's last frame says how the run ended
+stop_monitor
 
 shm_ok=1
 clean_shm || shm_ok=0
@@ -233,3 +255,4 @@ print(f"  alpha: max |alpha| {num(s['max_abs_alpha_deg'], '.6g')} deg, final {nu
 print("  samples: " + ", ".join(f"{k} {v}" for k, v in sorted(s['samples_per_topic'].items())))
 PY
 echo "run.sh: run directory $out"
+[ -z "$monitor_port" ] || echo "run.sh: to see it again: deploy/launch/monitor.sh --run $out [--listen 127.0.0.1:$monitor_port]"

@@ -24,13 +24,26 @@ for p in "${packages[@]}"; do
   fi
 done
 
-if [ ${#missing[@]} -eq 0 ]; then
-  exit 0
+# gyro-monitor's page (deploy/monitor): Debian's npm only when there is no npm at all (a
+# machine with node from elsewhere has its own).
+command -v npm > /dev/null || missing+=(npm)
+
+if [ ${#missing[@]} -gt 0 ]; then
+  echo "setup.sh: installing missing packages: ${missing[*]}"
+  SUDO=""
+  if [ "$(id -u)" -ne 0 ]; then SUDO="sudo"; fi
+  export DEBIAN_FRONTEND=noninteractive
+  $SUDO apt-get update -qq
+  $SUDO apt-get install -y -qq --no-install-recommends "${missing[@]}"
 fi
 
-echo "setup.sh: installing missing packages: ${missing[*]}"
-SUDO=""
-if [ "$(id -u)" -ne 0 ]; then SUDO="sudo"; fi
-export DEBIAN_FRONTEND=noninteractive
-$SUDO apt-get update -qq
-$SUDO apt-get install -y -qq --no-install-recommends "${missing[@]}"
+# The page's npm packages (uPlot; puppeteer-core for the browser tests, which drive Debian's
+# chromium: nothing downloads a browser) from the committed package-lock.json, only when
+# node_modules is missing or older than the lock (npm ci writes node_modules/.package-lock.json).
+monitor="$(cd "$(dirname "${BASH_SOURCE[0]}")" && pwd)/monitor"
+if [ ! -f "$monitor/node_modules/.package-lock.json" ] ||
+   [ "$monitor/package-lock.json" -nt "$monitor/node_modules/.package-lock.json" ]; then
+  echo "setup.sh: npm ci in $monitor"
+  (cd "$monitor" && PUPPETEER_SKIP_DOWNLOAD=1 npm ci --no-audit --no-fund --loglevel=error) ||
+    { echo "setup.sh: npm ci in $monitor failed (above)" >&2; exit 1; }
+fi

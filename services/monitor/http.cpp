@@ -64,10 +64,13 @@ WebServer::~WebServer() { stop(); }
 int WebServer::start(const std::string& host, int port) {
   server_ = std::make_unique<Server>();
   Server& s = *server_;
+  // cpp-httplib gives each connection a worker from accept on. Short timeouts bound how long
+  // a client that sends nothing holds one (see README: a client holding many connections
+  // open without sending can still delay others by that long).
   s.new_task_queue = [] { return new httplib::ThreadPool(kWorkers); };
-  s.set_read_timeout(3, 0);
+  s.set_read_timeout(2, 0);
   s.set_write_timeout(5, 0);
-  s.set_keep_alive_timeout(3);
+  s.set_keep_alive_max_count(1);  // one request per connection: no worker waits on an idle one
   s.set_payload_max_length(4096);  // nothing takes a body
 
   // Before any route: only GET and HEAD, no ".." and nothing outside printable ASCII in a
@@ -134,13 +137,17 @@ int WebServer::start(const std::string& host, int port) {
     res.set_header("Cache-Control", "no-cache");
     res.set_chunked_content_provider(
         "text/event-stream",
-        [this, cursor, has, id, first = std::make_shared<bool>(true)](std::size_t, httplib::DataSink& sink) {
-          if (!*first) {  // one frame now, then one per period; stop() ends the stream
-            for (int waited = 0; waited < kFramePeriod_ms && !stopping_; waited += 25) {
-              std::this_thread::sleep_for(std::chrono::milliseconds(25));
-            }
+        [this, cursor, has, id, next = std::make_shared<std::chrono::steady_clock::time_point>()](
+            std::size_t, httplib::DataSink& sink) {
+          // One frame now, then one per period, on a fixed schedule (frame building and
+          // writing do not stretch the period); stop() ends the stream within 25 ms.
+          const auto period = std::chrono::milliseconds(kFramePeriod_ms);
+          if (next->time_since_epoch().count() == 0) *next = std::chrono::steady_clock::now();
+          while (!stopping_ && std::chrono::steady_clock::now() < *next) {
+            std::this_thread::sleep_for(std::min<std::chrono::steady_clock::duration>(
+                std::chrono::milliseconds(25), *next - std::chrono::steady_clock::now()));
           }
-          *first = false;
+          *next = std::max(*next + period, std::chrono::steady_clock::now());
           if (stopping_) {
             sink.done();
             return true;

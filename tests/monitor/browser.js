@@ -4,6 +4,7 @@
 //   node browser.js recorded URL SHOT.png                 a finished run directory
 // live: the four members listed, the step counter increasing between two reads, the plots
 // drawn (their lines' colours on the canvases), the certificate badge, "completed" at the end.
+// PAGE_OPEN_FILE: written once the page has loaded.
 // Prints one JSON line: the frames the page got per second, and what it saw.
 "use strict";
 const path = require("path");
@@ -50,7 +51,9 @@ async function waitFor(page, what, fn, timeoutMs, ...args) {
     await page.setRequestInterception(true);
     const origin = new URL(url).origin;
     page.on("request", (r) => (r.url().startsWith(origin) ? r.continue() : (errors.push("request to " + r.url()), r.abort())));
-    await page.goto(url, { waitUntil: "load", timeout: 20000 });
+    await page.goto(url, { waitUntil: "load", timeout: 30000 });
+    // The test starts the run once the page is open (a browser starts slowly on a busy machine).
+    if (process.env.PAGE_OPEN_FILE) require("fs").writeFileSync(process.env.PAGE_OPEN_FILE, "open\n");
     const seen = {};
     if (mode === "live") {
       await waitFor(page, "the page never listed the four members",
