@@ -2,6 +2,7 @@
 // on gyro-monitor's page and checks what a person would look at:
 //   node browser.js live URL SHOT.png [README_SHOT.png]   a run under way until it completes
 //   node browser.js recorded URL SHOT.png                 a finished run directory
+//   node browser.js hold URL                              the page kept open until SIGTERM (bench)
 // live: the four members listed, the step counter increasing between two reads, the plots
 // drawn (their lines' colours on the canvases), the certificate badge, "completed" at the end.
 // PAGE_OPEN_FILE: written once the page has loaded.
@@ -12,7 +13,9 @@ const puppeteer = require(path.join(__dirname, "../../deploy/monitor/node_module
 
 const [mode, url, shot, readmeShot] = process.argv.slice(2);
 const fail = (why) => { console.error("FAIL: " + why); process.exit(1); };
-if (!["live", "recorded"].includes(mode) || !url || !shot) fail("usage: browser.js live|recorded URL SHOT.png [README_SHOT.png]");
+if (!["live", "recorded", "hold"].includes(mode) || !url || (mode !== "hold" && !shot)) {
+  fail("usage: browser.js live|recorded URL SHOT.png [README_SHOT.png] | hold URL");
+}
 
 // Pixels of one series' stroke colour on a canvas: a drawn line, not just axes.
 function coloured(canvasSelector, rgb) {
@@ -55,6 +58,14 @@ async function waitFor(page, what, fn, timeoutMs, ...args) {
     // The test starts the run once the page is open (a browser starts slowly on a busy machine).
     if (process.env.PAGE_OPEN_FILE) require("fs").writeFileSync(process.env.PAGE_OPEN_FILE, "open\n");
     const seen = {};
+    if (mode === "hold") {  // deploy/bench/monitor.sh: the page open while a run goes on
+      clearTimeout(timer);
+      await new Promise((resolve) => process.on("SIGTERM", resolve));
+      const m = await page.evaluate(() => window.monitor);
+      const span = (m.lastFrameAt - m.firstFrameAt) / 1000;
+      console.log(JSON.stringify({ mode, frames: m.frames, frames_per_s: span > 0 ? (m.frames - 1) / span : null }));
+      return;
+    }
     if (mode === "live") {
       await waitFor(page, "the page never listed the four members",
         () => ["trajectory", "plant", "correction", "logger"].every((r) =>
