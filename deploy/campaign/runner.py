@@ -47,7 +47,7 @@ class Progress:
         line = f"{done}/{self.total} done, {failed} failed, {running} running, ETA {eta}"
         if self.tty:
             print(f"\r\033[Kcampaign: {line}", end="\n" if final else "", file=sys.stderr, flush=True)
-        elif (done, failed) != self.last or final:
+        elif (done, failed) != self.last:
             say(line)
         self.last = (done, failed)
 
@@ -123,7 +123,13 @@ def create(args):
     directory = args.out or os.path.join(REPO, "runs", "campaigns",
                                          f"{campaign.name}-{time.strftime('%Y%m%dT%H%M%SZ', time.gmtime())}")
     if os.path.exists(directory) and os.listdir(directory):
-        raise SystemExit(f"campaign: {directory} exists and is not empty (to go on with it: --resume {directory})")
+        if os.path.exists(os.path.join(directory, "plan.json")):
+            raise SystemExit(f"campaign: {directory} holds a campaign already (to go on with it: --resume {directory})")
+        if not set(os.listdir(directory)) <= {"campaign.yaml", "points", ".runner.lock"}:
+            raise SystemExit(f"campaign: {directory} exists and is not empty")
+        lock_campaign(directory)   # refuses if a runner is creating it right now
+        say(f"{directory}: a campaign killed before its points were validated: made again")
+        shutil.rmtree(directory)
     os.makedirs(directory, exist_ok=True)
     directory = os.path.abspath(directory)
     lock = lock_campaign(directory)
@@ -299,8 +305,14 @@ class Slurm:
             subprocess.run(["scancel", self.job])
 
 
+class Parser(argparse.ArgumentParser):
+    def error(self, message):   # exit 1, the code of a usage error in every program (README)
+        self.print_usage(sys.stderr)
+        self.exit(1, f"{self.prog}: {message}\n")
+
+
 def main(argv):
-    ap = argparse.ArgumentParser(prog="deploy/campaign.sh", description="Run a campaign of scenarios.")
+    ap = Parser(prog="deploy/campaign.sh", description="Run a campaign of scenarios.")
     ap.add_argument("campaign", nargs="?", help="the campaign file (YAML)")
     ap.add_argument("--out", help="the campaign directory (default runs/campaigns/<name>-<UTC time>)")
     ap.add_argument("--engine", choices=("local", "slurm"), default="local")

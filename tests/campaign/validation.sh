@@ -112,11 +112,23 @@ refused point_type "point 0000: $WORK/point_type.out/points/0000/scenario.yaml:1
 parameters:
   vehicle.legs.1.duration: {values: [long]}"
 
-# Usage errors (argparse's exit code 2 is the runner's usage error, as documented).
+# Usage errors: exit 1 (as every program).
 code=0; campaign --retry-failed > "$WORK/usage.log" 2>&1 || code=$?
-[ "$code" -eq 2 ] && grep -q -- "--retry-failed needs --resume DIR" "$WORK/usage.log" || fail "--retry-failed alone: exit $code: $(cat "$WORK/usage.log")"
+[ "$code" -eq 1 ] && grep -q -- "--retry-failed needs --resume DIR" "$WORK/usage.log" || fail "--retry-failed alone: exit $code: $(cat "$WORK/usage.log")"
+code=0; campaign "$WORK/unknown_key.yaml" --concurrency 0 > "$WORK/usage.log" 2>&1 || code=$?
+[ "$code" -eq 1 ] && grep -q -- "--concurrency 0: allowed an integer in \[1, 1024\]" "$WORK/usage.log" || fail "--concurrency 0: exit $code: $(cat "$WORK/usage.log")"
+code=0; campaign "$WORK/unknown_key.yaml" --fast > "$WORK/usage.log" 2>&1 || code=$?
+[ "$code" -eq 1 ] && grep -q -- "unrecognized arguments: --fast" "$WORK/usage.log" || fail "--fast: exit $code: $(cat "$WORK/usage.log")"
 code=0; campaign --resume "$WORK" > "$WORK/usage.log" 2>&1 || code=$?
 [ "$code" -eq 1 ] && grep -q "no plan.json there" "$WORK/usage.log" || fail "--resume of no campaign: exit $code: $(cat "$WORK/usage.log")"
+
+# A campaign killed before its points were validated (no plan.json) is made again in place.
+write_campaign "$WORK/again.yaml" local "  vehicle.start.lat_deg: {values: [10]}"
+mkdir -p "$WORK/again/points/0000"
+cp "$WORK/again.yaml" "$WORK/again/campaign.yaml"
+campaign "$WORK/again.yaml" --out "$WORK/again" > "$WORK/again.log" 2>&1 || fail "again: $(cat "$WORK/again.log")"
+grep -q "a campaign killed before its points were validated: made again" "$WORK/again.log" || fail "again: $(cat "$WORK/again.log")"
+[ "$(statuses "$WORK/again")" = completed ] || fail "again: $(statuses "$WORK/again")"
 
 # The points: deterministic, lhs stratified, each scenario the base one with its values.
 "$PY" - "$REPO" "$TINY" "$WORK" <<'PY' || fail "the points' expansion (above)"
