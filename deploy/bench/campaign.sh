@@ -30,13 +30,14 @@ exec /usr/bin/python3 - "$repo" "$out" "$quick" "$domain" <<'PY'
 import json, os, re, statistics, subprocess, sys, time
 repo, out, quick, domain = sys.argv[1], sys.argv[2], sys.argv[3] == "1", int(sys.argv[4])
 source = os.path.join(repo, "deploy", "campaigns", "speed-log-bias.yaml")
-text = open(source).read()
+text = open(source).read().replace("scenario: ship-voyage-3h.yaml",
+                                   f"scenario: {os.path.join(repo, 'deploy', 'campaigns', 'ship-voyage-3h.yaml')}")
 if quick:   # the same campaign, 4 points of 300 s (one leg)
     base = open(os.path.join(repo, "deploy", "campaigns", "ship-voyage-3h.yaml")).read()
     base = re.sub(r"  legs:\n(    - .*\n)+", "  legs:\n    - {duration: 300, speed: 10, course_deg: 0}\n", base)
     base = base.replace("duration: 10800", "duration: 300")
     open(os.path.join(out, "base.yaml"), "w").write(base)
-    text = text.replace("scenario: ship-voyage-3h.yaml", f"scenario: {out}/base.yaml")
+    text = re.sub(r"scenario: .*", f"scenario: {out}/base.yaml", text, count=1)
     text = text.replace("[-0.5, -0.25, 0, 0.25, 0.5]", "[-0.5, 0.5]").replace("[0, 70, 8]", "[0, 60, 2]")
     text = re.sub(r"from: [0-9]+", "from: 100", text)
 results = {"campaign": "speed-log-bias" + (" (quick: 4 points of 300 s)" if quick else ""), "cores": os.cpu_count()}
