@@ -4,3 +4,7 @@ add_test(NAME motion.distributed_motion
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/distributed_motion.sh ${CMAKE_BINARY_DIR}/bin 161
                  ${CMAKE_CURRENT_BINARY_DIR}/distributed_motion)
 set_tests_properties(motion.distributed_motion PROPERTIES LABELS motion TIMEOUT 180)
+add_test(NAME motion.approval_short
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/approval_short.sh ${CMAKE_BINARY_DIR}/bin
+                 ${CMAKE_CURRENT_BINARY_DIR}/approval_short)
+set_tests_properties(motion.approval_short PROPERTIES LABELS motion TIMEOUT 180)
