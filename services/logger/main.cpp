@@ -117,17 +117,29 @@ void run(dds::ServiceContext& context) {
   output::RunSummary summary;
   summary.mode = "distributed";
   summary.steps = last;
-  output::AlphaTracker alpha;
-  stability::CertificateTracker certificate(scenario);
   ProgressLine progress(context.options.progress, model::step_time_s(last, dt_ns));
-  auto record = [&]() {
-    summary.wall_s = std::chrono::duration<double>(Clock::now() - session.started_at()).count();
-    summary.alpha = alpha.stats();
-    summary.certificate = certificate.certificate();
-    summary.samples_per_topic = {{"records", records.received()}};
-  };
 
-  std::optional<output::RunTables> tables;  // created once this logger is part of the run
+  // Created once this logger is part of the run: summary.json's space first, then the tables.
+  std::optional<output::SummaryFile> summary_file;
+  std::optional<output::RunTables> tables;
+  // summary.json from what is on disk (after the tables are closed).
+  auto write_summary = [&]() {
+    summary.wall_s = std::chrono::duration<double>(Clock::now() - session.started_at()).count();
+    summary.take_tables(tables ? &*tables : nullptr, scenario);
+    summary.samples_per_topic = {{"records", records.received()}};
+    summary_file->write(scenario, summary);
+  };
+  auto open_files = [&]() {
+    summary_file.emplace(dir, scenario);  // a full disk fails here, before any table
+    try {
+      tables.emplace(dir, scenario);
+    } catch (const output::WriteError& e) {  // a header: summary.json says so
+      summary.status = "failed";
+      summary.error = e.what();
+      write_summary();
+      throw;
+    }
+  };
   // The rows of step k from its record. Waits for it (`wait`) or returns false if it has
   // not arrived.
   auto record_step = [&](std::int64_t k, bool wait) -> bool {
@@ -139,23 +151,26 @@ void run(dds::ServiceContext& context) {
     tables->measurement(k, t, r.measured);
     tables->truth(k, t, r.truth);
     tables->torques(k, t, r.torques);
-    alpha.add(t, r.truth.alpha);
-    certificate.add(t, r.vehicle);
-    summary.last_step = k;
     session.step_done(k);
     return true;
   };
 
-  // How the run ended, into summary.json (after the tables are closed).
-  auto write_failure = [&](const std::exception& e) {
+  // How the run ended, into summary.json (after the tables are closed). Returns the error
+  // as recorded: e's, with what could not be written after it.
+  auto write_failure = [&](const std::exception& e) -> std::string {
     // Interrupted also when a peer's report of its own SIGINT/SIGTERM came in first.
     const auto* error = dynamic_cast<const dds::Error*>(&e);
     const bool interrupted = (error != nullptr && error->code() == dds::Errc::interrupted) || dds::pending_signal() != 0;
     summary.status = interrupted ? "interrupted" : "failed";
     summary.error = e.what();
-    tables->close(summary.status, summary.error);
-    record();
-    output::write_summary(dir, scenario, summary);
+    if (!summary_file) return summary.error;  // the disk took not even summary.json's space
+    if (tables) tables->close(summary.status, summary.error);
+    try {
+      write_summary();
+    } catch (const output::WriteError& w) {
+      return summary.error + "; then: " + w.what();
+    }
+    return summary.error;
   };
   try {
     session.start();
@@ -163,14 +178,18 @@ void run(dds::ServiceContext& context) {
     // A refusal (a second logger, a run under way) must not touch the files; any other
     // start-up failure ends this run, and the run directory says so.
     if (e.code() != dds::Errc::refused) {
-      tables.emplace(dir, scenario);
-      write_failure(e);
+      try {
+        open_files();
+        write_failure(e);
+      } catch (const output::WriteError& w) {
+        std::cerr << "gyro-logger: " << w.what() << "\n";
+      }
     }
     throw;
   }
   // Only now, with this logger accepted into the run: a second logger that tries to join
   // a running run refuses itself in start() and so never truncates the files.
-  tables.emplace(dir, scenario);
+  open_files();
   const IdleFlush idle_flush(session, *tables);
   std::int64_t k = 0;
   try {
@@ -190,7 +209,13 @@ void run(dds::ServiceContext& context) {
       progress.update(model::step_time_s(k, dt_ns),
                       std::chrono::duration<double>(Clock::now() - session.started_at()).count(), k == last);
     }
-    tables->close();
+    tables->close(summary.status, summary.error);
+    if (summary.status != "completed") throw output::WriteError(summary.error);
+  } catch (const output::WriteError& e) {
+    // The disk (or the file system) refuses: nothing more can be recorded, and no sample is
+    // lost to a drain (the failed step's sample is taken already). Said first, naming the file.
+    progress.end();
+    throw output::WriteError(write_failure(e) + " (the tables end at step " + std::to_string(tables->last_step()) + ")");
   } catch (const std::exception& e) {
     // The run is over, but what the others published is recorded: every sample that has
     // arrived or arrives until each of them is gone or has said why it stopped (each
@@ -208,11 +233,11 @@ void run(dds::ServiceContext& context) {
     } catch (const std::exception& drain_error) {
       std::cerr << "gyro-logger: recorded what had arrived up to: " << drain_error.what() << "\n";
     }
-    write_failure(e);
+    const std::string recorded = write_failure(e);
+    if (recorded != e.what()) std::cerr << "gyro-logger: " << recorded.substr(std::strlen(e.what()) + 2) << "\n";
     throw;
   }
-  record();
-  output::write_summary(dir, scenario, summary);
+  write_summary();
   session.announce_finished(last);
   output::make_plots(dir, summary.certificate);
 }

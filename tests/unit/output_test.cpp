@@ -1,7 +1,10 @@
 // The run directory: rows read back exactly, headers as the contract says, alpha figures.
 #include <gtest/gtest.h>
 
+#include <sys/resource.h>
+
 #include <cmath>
+#include <csignal>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
@@ -68,12 +71,85 @@ TEST(Csv, TablesHaveTheContractHeadersAndOneRowPerStep) {
 
 TEST(Csv, FlushedRowsAreOnDiskBeforeClose) {
   const fs::path dir = temp_dir();
-  gyrocosim::output::CsvWriter w((dir / "x.csv").string(), {"step", "t", "a"}, 2);
+  gyrocosim::output::CsvWriter w((dir / "x.csv").string(), {"step", "t", "a"});
+  EXPECT_EQ(read_all(dir / "x.csv"), "step,t,a\n");  // the header at once
   w.write_row(0, 0.0, {1.0});
-  EXPECT_EQ(read_all(dir / "x.csv"), "step,t,a\n");  // buffered: one row, interval 2
   w.write_row(1, 0.5, {2.0});
+  EXPECT_EQ(read_all(dir / "x.csv"), "step,t,a\n");  // buffered
+  w.flush();
+  EXPECT_EQ(read_all(dir / "x.csv"), "step,t,a\n0,0,1\n1,0.5,2\n");
+  w.write_row(2, 1.0, {3.0});
+  w.flush();
+  w.undo_last_flush();  // back to the size before the last flush
   EXPECT_EQ(read_all(dir / "x.csv"), "step,t,a\n0,0,1\n1,0.5,2\n");
   w.close();
+  fs::remove_all(dir);
+}
+
+// A write that fails part-way (here: RLIMIT_FSIZE, a short write then EFBIG, as ENOSPC does
+// on a full disk) leaves every table at the same last complete row, and says which file.
+TEST(Csv, AFailedWriteLeavesEveryTableAtTheSameCompleteStep) {
+  const fs::path dir = temp_dir();
+  const auto old_handler = std::signal(SIGXFSZ, SIG_IGN);
+  rlimit old_limit{};
+  ASSERT_EQ(getrlimit(RLIMIT_FSIZE, &old_limit), 0);
+  std::string error;
+  std::int64_t last_step = -2;
+  {
+    gyrocosim::config::Scenario csv_only;
+    csv_only.output.hdf5 = false;  // run.h5 has tests of its own (tests/disk)
+    gyrocosim::output::RunTables tables(dir.string(), csv_only, 7);
+    rlimit limit = old_limit;
+    limit.rlim_cur = 10000;  // vehicle.csv's rows are the longest: it reaches the limit first
+    ASSERT_EQ(setrlimit(RLIMIT_FSIZE, &limit), 0);
+    try {
+      for (int k = 0; k < 1000; ++k) {
+        const double t = 0.1 * k;
+        tables.truth(k, t, {1.0 / 3, 2.0 / 3, M_PI, M_E});
+        tables.measurement(k, t, {1.0 / 7, 2.0 / 7, 3.0 / 7});
+        tables.torques(k, t, {1e-5 / 3, 2e-5 / 3, 4e-5 / 3, 5e-5 / 3});
+        tables.vehicle(k, t, {1.0 / 9, 2.0 / 9, 250.0 / 3, 100.0 / 7, M_PI / 3, 600.0 / 7});
+      }
+    } catch (const gyrocosim::output::WriteError& e) {
+      error = e.what();
+    }
+    ASSERT_EQ(setrlimit(RLIMIT_FSIZE, &old_limit), 0);
+    std::string status = "failed", why = error;
+    tables.close(status, why);
+    EXPECT_EQ(status, "failed");
+    last_step = tables.last_step();
+  }
+  std::signal(SIGXFSZ, old_handler);
+  EXPECT_NE(error.find("vehicle.csv: write failed: File too large"), std::string::npos) << error;
+  EXPECT_GT(last_step, 0);
+  EXPECT_EQ((last_step + 1) % 7, 0) << "the step of the last flush";
+  for (const char* table : {"truth", "measurements", "torques", "vehicle"}) {
+    const std::string text = read_all(dir / (std::string(table) + ".csv"));
+    ASSERT_FALSE(text.empty());
+    EXPECT_EQ(text.back(), '\n') << table;
+    const std::size_t last_row = text.rfind('\n', text.size() - 2) + 1;
+    EXPECT_EQ(std::stoll(text.substr(last_row)), last_step) << table;
+    EXPECT_LE(text.size(), 10000u);
+  }
+  fs::remove_all(dir);
+}
+
+// summary.json's space is reserved when the run starts: written in place at the end,
+// renamed over summary.json, nothing else left.
+TEST(Summary, WrittenIntoTheSpaceReservedAtTheStart) {
+  const fs::path dir = temp_dir();
+  const gyrocosim::config::Scenario scenario{};
+  gyrocosim::output::SummaryFile file(dir.string(), scenario);
+  EXPECT_FALSE(fs::exists(dir / "summary.json"));
+  const auto reserved = fs::file_size(dir / "summary.json.tmp");
+  gyrocosim::output::RunSummary s;
+  s.status = "failed";
+  s.error = "x.csv: write failed: No space left on device";
+  const std::string text = gyrocosim::output::summary_json(scenario, s);
+  EXPECT_GT(reserved, text.size());
+  file.write(scenario, s);
+  EXPECT_EQ(read_all(dir / "summary.json"), text);
+  EXPECT_FALSE(fs::exists(dir / "summary.json.tmp"));
   fs::remove_all(dir);
 }
 

@@ -2,8 +2,8 @@
 
 #include <hdf5.h>
 
-#include <chrono>
 #include <malloc.h>
+#include <unistd.h>
 
 #include <mutex>
 #include <stdexcept>
@@ -23,17 +23,19 @@ static_assert(std::is_same_v<hid_t, std::int64_t>, "run_h5.hpp keeps hid_t as st
 // 32 rows: 0.49 against 0.27 CPU-s; the CSVs alone 0.09). 1024 rows: 2.5 MB for that flight's
 // 9001 rows (the CSVs: 3.4 MB; 64-row chunks, all compressed, 1.9 MB).
 constexpr hsize_t kChunkRows = 1024;
-constexpr std::size_t kFlushRows = 64;                 // as CsvWriter
-constexpr std::uint64_t kReopenRows = 16384;            // all tables together: 4096 steps (reopen())
-constexpr std::int64_t kMaxFlushDelayNs = 100'000'000;  // 100 ms, as CsvWriter
+constexpr std::uint64_t kReopenRows = 16384;  // all tables together: 4096 steps (reopen())
 
-std::int64_t now_ns() {
-  return std::chrono::duration_cast<std::chrono::nanoseconds>(std::chrono::steady_clock::now().time_since_epoch())
-      .count();
-}
-
+// HDF5's innermost reason; a failed write's (several lines: time, descriptor, buffer...)
+// cut to its first words and the system's message, "file write failed: No space left on device".
 herr_t take_innermost(unsigned n, const H5E_error2_t* e, void* out) {
-  if (n == 0) *static_cast<std::string*>(out) = std::string(e->func_name) + ": " + e->desc;
+  if (n != 0) return 0;
+  std::string desc = e->desc;
+  const std::size_t message = desc.find("error message = '");
+  if (message != std::string::npos) {
+    const std::size_t from = message + 17, to = desc.find('\'', from);
+    desc = desc.substr(0, desc.find(':')) + ": " + desc.substr(from, to == std::string::npos ? to : to - from);
+  }
+  *static_cast<std::string*>(out) = std::string(e->func_name) + ": " + desc;
   return 0;
 }
 
@@ -45,7 +47,7 @@ T check(T result, const std::string& call, const std::string& path) {
   std::string reason;
   H5Ewalk2(H5E_DEFAULT, H5E_WALK_UPWARD, take_innermost, &reason);
   H5Eclear2(H5E_DEFAULT);
-  throw std::runtime_error(path + ": " + call + " failed" + (reason.empty() ? "" : " (" + reason + ")"));
+  throw WriteError(path + ": " + call + " failed" + (reason.empty() ? "" : " (" + reason + ")"));
 }
 
 // Closes a temporary HDF5 object at the end of its scope.
@@ -137,9 +139,12 @@ void write_column(hid_t dataset, hsize_t from, hsize_t count, hid_t memory_type,
 }  // namespace
 
 RunH5::RunH5(const std::string& path, const config::Scenario& scenario, const std::vector<TableSpec>& tables)
-    : path_(path), last_flush_ns_(now_ns()) {
+    : path_(path) {
   static std::once_flag quiet;
   std::call_once(quiet, [] {
+    // HDF5 1.10 keeps a file whose H5Fclose failed (a full disk) and crashes closing it
+    // again in its exit handler (H5F__close_cb): no exit handler; every file is closed here.
+    H5dont_atexit();
     H5Eset_auto2(H5E_DEFAULT, nullptr, nullptr);
     // zlib allocates and frees ~256 KB per chunk compressed; with glibc's default 128 KB trim
     // threshold each free gave the heap's top back to the kernel (brk, TLB flushes, page faults
@@ -172,20 +177,18 @@ RunH5::RunH5(const std::string& path, const config::Scenario& scenario, const st
     }
     // Every object exists: from here on only the datasets grow, which SWMR allows.
     check(H5Fstart_swmr_write(file_), "H5Fstart_swmr_write", path);
-  } catch (...) {
-    close_ids();
-    throw;
+  } catch (const WriteError& e) {
+    abandon();
+    throw WriteError(e.what() + std::string(" (run.h5 removed)"));
   }
 }
 
-RunH5::~RunH5() {
-  try {
-    if (file_ >= 0) flush();
-  } catch (...) {
-    // A destructor must not throw; close() reports errors to a caller that used it.
-  }
+void RunH5::abandon() noexcept {
   close_ids();
+  ::unlink(path_.c_str());
 }
+
+RunH5::~RunH5() { close_ids(); }  // without a flush: RunTables decides what reaches the file
 
 void RunH5::close_ids() noexcept {
   for (Table& table : tables_) {
@@ -205,11 +208,11 @@ void RunH5::append(std::size_t table, std::int64_t step, double t, const double*
   for (std::size_t i = 0; i < count; ++i) tab.values[i + 1].push_back(values[i]);
 }
 
-bool RunH5::flush_due() const {
-  for (const Table& table : tables_) {
-    if (table.steps.size() >= kFlushRows) return true;
+void RunH5::discard_pending() {
+  for (Table& table : tables_) {
+    table.steps.clear();
+    for (auto& column : table.values) column.clear();
   }
-  return now_ns() - last_flush_ns_ >= kMaxFlushDelayNs;
 }
 
 void RunH5::flush() {
@@ -230,7 +233,6 @@ void RunH5::flush() {
     table.written += count;
   }
   check(H5Fflush(file_, H5F_SCOPE_LOCAL), "H5Fflush", path_);
-  last_flush_ns_ = now_ns();
   if (table_rows() - rows_at_open_ >= kReopenRows) reopen();
 }
 
@@ -270,19 +272,22 @@ void RunH5::reopen() {
 
 void RunH5::close(const std::string& status, const std::string& error) {
   if (file_ < 0) return;
-  flush();
-  close_file();
-  // SWMR allows no new attribute: the status goes in after the SWMR session, on the closed file.
-  const Handle fapl{file_access(path_), H5Pclose};
-  const hid_t reopened = check(H5Fopen(path_.c_str(), H5F_ACC_RDWR, fapl.id), "H5Fopen", path_);
   try {
-    set_string(reopened, "status", status, path_);
-    set_string(reopened, "error", error, path_);
-  } catch (...) {
-    H5Fclose(reopened);
-    throw;
+    flush();
+    close_file();
+    // SWMR allows no new attribute: the status goes in after the SWMR session, on the closed
+    // file. A failure here too leaves the file marked open (h5clear would be needed): abandoned.
+    const Handle fapl{file_access(path_), H5Pclose};
+    file_ = check(H5Fopen(path_.c_str(), H5F_ACC_RDWR, fapl.id), "H5Fopen", path_);
+    set_string(file_, "status", status, path_);
+    set_string(file_, "error", error, path_);
+    const hid_t file = file_;
+    file_ = -1;
+    check(H5Fclose(file), "H5Fclose", path_);
+  } catch (const WriteError& e) {
+    abandon();
+    throw WriteError(e.what() + std::string(" (run.h5 removed)"));
   }
-  check(H5Fclose(reopened), "H5Fclose", path_);
 }
 
 }  // namespace gyrocosim::output

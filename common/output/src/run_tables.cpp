@@ -1,9 +1,17 @@
+#include <chrono>
+
 #include "gyrocosim/output/run_directory.hpp"
 
 namespace gyrocosim::output {
 
 namespace {
-enum Table : std::size_t { kTruth, kMeasurements, kTorques, kVehicle };
+enum Table : std::size_t { kTruth, kMeasurements, kTorques, kVehicle, kTableCount };
+constexpr std::int64_t kMaxFlushDelayNs = 100'000'000;  // 100 ms: what a killed writer loses at most
+
+std::int64_t now_ns() {
+  return std::chrono::duration_cast<std::chrono::nanoseconds>(std::chrono::steady_clock::now().time_since_epoch())
+      .count();
+}
 
 // The tables' columns and units, for the CSV headers and run.h5 (one list for both).
 const std::vector<TableSpec>& tables() {
@@ -19,7 +27,9 @@ const std::vector<TableSpec>& tables() {
 }
 }  // namespace
 
-RunTables::RunTables(const std::string& dir, const config::Scenario& scenario) {
+RunTables::RunTables(const std::string& dir, const config::Scenario& scenario, std::int64_t flush_rows)
+    : flush_rows_(flush_rows), last_flush_ns_(now_ns()), certificate_tracker_(scenario),
+      alpha_on_disk_(alpha_.stats()), certificate_(certificate_tracker_.certificate()) {
   if (scenario.output.csv) {
     for (std::size_t i = 0; i < tables().size(); ++i) {
       std::vector<std::string> header;
@@ -30,17 +40,23 @@ RunTables::RunTables(const std::string& dir, const config::Scenario& scenario) {
   if (scenario.output.hdf5) h5_ = std::make_unique<RunH5>(dir + "/run.h5", scenario, tables());
 }
 
-RunTables::~RunTables() = default;
+RunTables::~RunTables() {
+  if (h5_) h5_->discard_pending();  // nor does run.h5's destructor write what the CSVs do not hold
+}
 
 void RunTables::row(std::size_t table, std::int64_t step, double t, std::initializer_list<double> values) {
-  if (csv_[table]) csv_[table]->write_row(step, t, values);
-  if (h5_) {
-    h5_->append(table, step, t, values.begin(), values.size());
-    if (h5_->flush_due()) flush();
-  }
+  if (failed_ || closed_) throw std::logic_error("RunTables: a row after the tables were closed or failed");
+  if (csv_[table]) csv_[table]->write_row(step, t, values.begin(), values.size());
+  if (h5_) h5_->append(table, step, t, values.begin(), values.size());
+  if (++rows_in_step_ < static_cast<int>(kTableCount)) return;
+  // The step is complete in every table.
+  rows_in_step_ = 0;
+  written_step_ = step;
+  if (++pending_steps_ >= flush_rows_ || now_ns() - last_flush_ns_ >= kMaxFlushDelayNs) flush();
 }
 
 void RunTables::truth(std::int64_t step, double t, const model::GyroAngles& x) {
+  alpha_.add(t, x.alpha);
   row(kTruth, step, t, {x.alpha, x.beta, x.gamma, x.delta});
 }
 
@@ -53,21 +69,118 @@ void RunTables::torques(std::int64_t step, double t, const model::Torques& m) {
 }
 
 void RunTables::vehicle(std::int64_t step, double t, const model::VehicleState& v) {
+  certificate_tracker_.add(t, v);
   row(kVehicle, step, t, {v.lat, v.lon, v.vn, v.ve, v.course, v.speed});
 }
 
 void RunTables::flush() {
-  for (auto& csv : csv_) {
-    if (csv) csv->flush();
+  // Only whole steps (the logger's idle hook runs between steps) and nothing after a failure.
+  if (failed_ || closed_ || rows_in_step_ != 0 || pending_steps_ == 0) return;
+  std::size_t flushed = 0;
+  try {
+    for (; flushed < csv_.size(); ++flushed) {
+      if (csv_[flushed]) csv_[flushed]->flush();
+    }
+  } catch (const WriteError&) {
+    fail(flushed);
+    throw;
   }
-  if (h5_) h5_->flush();
+  const bool any_csv = csv_[0].has_value();
+  if (any_csv) commit();
+  try {
+    if (h5_) h5_->flush();
+  } catch (const WriteError& e) {
+    // The CSVs hold this flush's rows: they stay; run.h5 goes (RunH5::abandon).
+    failed_ = true;
+    h5_->abandon();
+    h5_.reset();
+    throw WriteError(e.what() + std::string(" (run.h5 removed)"));
+  }
+  if (!any_csv) commit();
 }
 
-void RunTables::close(const std::string& status, const std::string& error) {
-  for (auto& csv : csv_) {
-    if (csv) csv->close();
+void RunTables::commit() {
+  pending_steps_ = 0;
+  last_step_ = written_step_;
+  last_flush_ns_ = now_ns();
+  alpha_on_disk_ = alpha_.stats();
+  certificate_ = certificate_tracker_.certificate();
+}
+
+// A CSV's write of this flush failed (the CSV `failed_csv`): the CSVs before it are brought
+// back to the step they all held; the one that failed is there already (CsvWriter::flush),
+// the others have not been written, nor has run.h5.
+void RunTables::fail(std::size_t failed_csv) {
+  failed_ = true;
+  std::string also;
+  for (std::size_t i = 0; i < csv_.size(); ++i) {
+    if (!csv_[i]) continue;
+    try {
+      if (i < failed_csv) {
+        csv_[i]->undo_last_flush();
+      } else {
+        csv_[i]->discard_pending();
+      }
+    } catch (const WriteError& e) {
+      also += std::string("; ") + e.what();
+    }
   }
-  if (h5_) h5_->close(status, error);
+  if (h5_) h5_->discard_pending();
+  if (!also.empty()) throw WriteError("the tables could not be brought back to one step" + also);
+}
+
+void RunTables::close(std::string& status, std::string& error) {
+  if (closed_) return;
+  const bool completed = status == "completed";
+  try {
+    if (!failed_) {
+      if (rows_in_step_ != 0) {
+        if (completed) throw std::logic_error("RunTables: a completed run closed in the middle of a step");
+        for (auto& csv : csv_) {  // not expected (every caller writes a step's rows at once): keep whole steps only
+          if (csv) csv->discard_pending();
+        }
+        if (h5_) h5_->discard_pending();
+        rows_in_step_ = 0;
+        pending_steps_ = 0;
+      }
+      flush();  // a run that failed otherwise keeps every step it computed
+      for (auto& csv : csv_) {
+        if (!csv) continue;
+        try {
+          csv->close();  // only fsync can fail here (a write-back error): nothing to roll back
+        } catch (const WriteError&) {
+          failed_ = true;
+          throw;
+        }
+      }
+    }
+  } catch (const WriteError& e) {
+    if (completed) {
+      status = "failed";
+      error = e.what();
+    } else {
+      error += std::string("; then: ") + e.what();
+    }
+  }
+  closed_ = true;
+  for (auto& csv : csv_) {
+    try {
+      if (csv) csv->close();  // after a failure: releases the file (the error is said already)
+    } catch (const WriteError&) {
+    }
+  }
+  if (h5_) {
+    try {
+      h5_->close(status, error);
+    } catch (const WriteError& e) {
+      if (status == "completed") {
+        status = "failed";
+        error = e.what();
+      } else {
+        error += std::string("; then: ") + e.what();
+      }
+    }
+  }
 }
 
 }  // namespace gyrocosim::output

@@ -1,6 +1,11 @@
+#include <fcntl.h>
+#include <unistd.h>
+
 #include <algorithm>
+#include <cerrno>
 #include <cmath>
-#include <fstream>
+#include <cstdio>
+#include <cstring>
 #include <sstream>
 #include <stdexcept>
 
@@ -44,6 +49,12 @@ AlphaStats AlphaTracker::stats() const {
   return s;
 }
 
+void RunSummary::take_tables(const RunTables* tables, const config::Scenario& scenario) {
+  last_step = tables != nullptr ? tables->last_step() : -1;
+  alpha = tables != nullptr ? tables->alpha() : AlphaTracker().stats();
+  certificate = tables != nullptr ? tables->certificate() : stability::CertificateTracker(scenario).certificate();
+}
+
 double RunSummary::simulated_s(std::int64_t dt_ns) const { return model::step_time_s(std::max<std::int64_t>(last_step, 0), dt_ns); }
 
 std::string summary_json(const config::Scenario& scenario, const RunSummary& r) {
@@ -75,18 +86,63 @@ std::string summary_json(const config::Scenario& scenario, const RunSummary& r) 
   return o.str();
 }
 
-void write_summary(const std::string& dir, const config::Scenario& scenario, const RunSummary& r) {
-  const std::string text = summary_json(scenario, r);
-  // Write beside, then rename: a reader never sees a half-written summary.
-  const std::string path = dir + "/summary.json";
-  const std::string tmp = path + ".tmp";
-  {
-    std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
-    out << text;
-    out.flush();
-    if (!out) throw std::runtime_error(tmp + ": cannot write the summary");
+namespace {
+// Room for what the summary's text does not hold at the start: the error, the numbers, the
+// certificate's figures (a few hundred bytes each at most).
+constexpr std::size_t kSummaryMargin = 16384;
+
+std::string errno_text() { return std::strerror(errno); }
+
+// Writes all of `text` at `offset`; false (errno set) on a failure.
+bool write_at(int fd, const std::string& text, off_t offset) {
+  std::size_t done = 0;
+  while (done < text.size()) {
+    const ssize_t n = ::pwrite(fd, text.data() + done, text.size() - done, offset + static_cast<off_t>(done));
+    if (n < 0 && errno == EINTR) continue;
+    if (n <= 0) {
+      if (n == 0) errno = EIO;
+      return false;
+    }
+    done += static_cast<std::size_t>(n);
   }
-  if (std::rename(tmp.c_str(), path.c_str()) != 0) throw std::runtime_error(path + ": cannot rename the summary");
+  return true;
+}
+}  // namespace
+
+SummaryFile::SummaryFile(const std::string& dir, const config::Scenario& scenario)
+    : path_(dir + "/summary.json"), tmp_(path_ + ".tmp") {
+  fd_ = ::open(tmp_.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
+  if (fd_ < 0) throw WriteError(tmp_ + ": cannot create (the space of summary.json): " + errno_text());
+  RunSummary empty;
+  const std::string reserve(summary_json(scenario, empty).size() + kSummaryMargin, ' ');
+  // fsync: a file system with delayed allocation allocates the blocks now, not at write-back.
+  if (!write_at(fd_, reserve, 0) || ::fsync(fd_) != 0) {
+    const std::string why = errno_text();
+    ::close(fd_);
+    fd_ = -1;
+    ::unlink(tmp_.c_str());
+    throw WriteError(tmp_ + ": cannot reserve the space of summary.json (" + std::to_string(reserve.size()) +
+                     " bytes): " + why);
+  }
+}
+
+SummaryFile::~SummaryFile() {
+  if (fd_ >= 0) ::close(fd_);  // summary.json.tmp stays: the run did not say how it ended
+}
+
+void SummaryFile::write(const config::Scenario& scenario, const RunSummary& summary) {
+  if (fd_ < 0) throw std::logic_error(path_ + ": written twice");
+  const std::string text = summary_json(scenario, summary);
+  const int fd = fd_;
+  fd_ = -1;
+  // Into the reserved space, then cut to the text's length and renamed over summary.json.
+  const bool ok = write_at(fd, text, 0) && ::ftruncate(fd, static_cast<off_t>(text.size())) == 0 && ::fsync(fd) == 0;
+  const std::string why = ok ? std::string() : errno_text();
+  ::close(fd);
+  if (!ok) throw WriteError(tmp_ + ": cannot write the summary: " + why);
+  if (std::rename(tmp_.c_str(), path_.c_str()) != 0) {
+    throw WriteError(path_ + ": cannot rename " + tmp_ + " to it: " + errno_text());
+  }
 }
 
 }  // namespace gyrocosim::output

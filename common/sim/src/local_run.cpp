@@ -2,6 +2,7 @@
 
 #include <chrono>
 #include <filesystem>
+#include <optional>
 #include <stdexcept>
 
 #include "gyrocosim/laws/correction_law.hpp"
@@ -12,6 +13,13 @@
 
 namespace gyrocosim::sim {
 
+namespace {
+// gyro-sim hands its tables to the kernel every 1024 steps (one run.h5 chunk) or 100 ms:
+// a crash loses at most the last 0.1 s, as the logger's; fewer, larger writes and HDF5
+// flushes (the logger flushes every 64 steps to report its progress).
+constexpr std::int64_t kFlushRows = 1024;
+}  // namespace
+
 output::RunSummary run_local(const config::Scenario& scenario, const std::string& out_dir) {
   const auto wall_start = std::chrono::steady_clock::now();
   std::filesystem::create_directories(out_dir);
@@ -20,9 +28,8 @@ output::RunSummary run_local(const config::Scenario& scenario, const std::string
   const auto& g = scenario.gyrosphere;
   auto plant = model::make_plant(g.model, g.params, scenario.earth, g.initial, g.solver);
 
-  output::RunTables tables(out_dir, scenario);
-  output::AlphaTracker alpha;
-  stability::CertificateTracker certificate(scenario);
+  output::SummaryFile summary_file(out_dir, scenario);  // first: its space is reserved
+  std::optional<output::RunTables> tables;
   output::RunSummary summary;
   summary.mode = "local";
   summary.steps = scenario.cosim.steps;
@@ -30,6 +37,7 @@ output::RunSummary run_local(const config::Scenario& scenario, const std::string
   const std::int64_t dt_ns = scenario.cosim.dt_ns;
 
   try {
+    tables.emplace(out_dir, scenario, kFlushRows);
     for (std::int64_t k = 0; k <= n; ++k) {
       const double t = model::step_time_s(k, dt_ns);
       const model::VehicleState veh = vehicle.at(k);
@@ -39,13 +47,10 @@ output::RunSummary run_local(const config::Scenario& scenario, const std::string
       const model::Torques tq = law->torques(meas, ins, t);
       laws::check_finite(tq, law->name(), t);
 
-      tables.truth(k, t, x);
-      tables.measurement(k, t, meas);
-      tables.torques(k, t, tq);
-      tables.vehicle(k, t, veh);
-      alpha.add(t, x.alpha);
-      certificate.add(t, veh);
-      summary.last_step = k;
+      tables->truth(k, t, x);
+      tables->measurement(k, t, meas);
+      tables->torques(k, t, tq);
+      tables->vehicle(k, t, veh);
       // Zero-order hold: the torques computed at t_k act over [t_k, t_k + dt).
       if (k < n) plant->advance(veh, tq, scenario.cosim.dt);
     }
@@ -53,14 +58,13 @@ output::RunSummary run_local(const config::Scenario& scenario, const std::string
     summary.status = "failed";
     summary.error = e.what();
   }
-  tables.close(summary.status, summary.error);
+  if (tables) tables->close(summary.status, summary.error);
+  summary.take_tables(tables ? &*tables : nullptr, scenario);
   summary.samples_per_topic["records"] = summary.rows();  // as the distributed logger counts: one per step
-  summary.alpha = alpha.stats();
-  summary.certificate = certificate.certificate();
   summary.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count();
-  output::write_summary(out_dir, scenario, summary);
+  summary_file.write(scenario, summary);
   if (summary.status == "failed") {
-    throw std::runtime_error("run failed at step " + std::to_string(summary.last_step + 1) + ": " + summary.error);
+    throw std::runtime_error("run failed (the tables end at step " + std::to_string(summary.last_step) + "): " + summary.error);
   }
   return summary;
 }

@@ -13,29 +13,10 @@
 #include "gyrocosim/model/types.hpp"
 #include "gyrocosim/output/csv_writer.hpp"
 #include "gyrocosim/output/run_h5.hpp"
+#include "gyrocosim/output/write_error.hpp"
 #include "gyrocosim/stability/certificate.hpp"
 
 namespace gyrocosim::output {
-
-// The four tables of a run, into the CSV files and run.h5 as scenario.output says.
-// run.h5 never holds a row before the CSV does: each of its flushes first flushes the CSVs.
-class RunTables {
- public:
-  RunTables(const std::string& dir, const config::Scenario& scenario);
-  ~RunTables();
-  void truth(std::int64_t step, double t, const model::GyroAngles& x);
-  void measurement(std::int64_t step, double t, const model::Measurement& m);
-  void torques(std::int64_t step, double t, const model::Torques& m);
-  void vehicle(std::int64_t step, double t, const model::VehicleState& v);
-  void flush();
-  // status and error (completed | interrupted | failed, as summary.json) go into run.h5.
-  void close(const std::string& status = "completed", const std::string& error = {});
-
- private:
-  void row(std::size_t table, std::int64_t step, double t, std::initializer_list<double> values);
-  std::array<std::optional<CsvWriter>, 4> csv_;  // in the order of run_tables.cpp's kTables
-  std::unique_ptr<RunH5> h5_;
-};
 
 // Figures of merit for alpha (null where they do not apply, e.g. alpha_0 = 0).
 struct AlphaStats {
@@ -59,6 +40,58 @@ class AlphaTracker {
   bool above_1pct_ = false;         // the latest sample was at or above 1% |alpha_0|
 };
 
+// The four tables of a run, into the CSV files and run.h5 as scenario.output says.
+// A step's four rows may come in any order; at each step's end the tables are handed to
+// the kernel together when `flush_rows` steps are buffered or 100 ms have passed (and on
+// flush()): the CSVs first, then run.h5, so run.h5 never holds a row the CSVs do not.
+// A failed write (WriteError: a full disk, EIO, a file system gone read-only) of a CSV
+// brings every CSV back to the last step all of them held (the step of the last flush that
+// succeeded everywhere; truncating the one that failed to its last complete row); one of
+// run.h5 leaves the CSVs at this flush's step and deletes run.h5 (RunH5::abandon). Then the
+// rows not yet written are dropped, nothing more is written, and the error is rethrown. alpha() and certificate() describe the CSVs' steps on disk.
+class RunTables {
+ public:
+  RunTables(const std::string& dir, const config::Scenario& scenario, std::int64_t flush_rows = 64);
+  ~RunTables();  // drops the rows not yet flushed: the tables stay at last_step()
+  void truth(std::int64_t step, double t, const model::GyroAngles& x);
+  void measurement(std::int64_t step, double t, const model::Measurement& m);
+  void torques(std::int64_t step, double t, const model::Torques& m);
+  void vehicle(std::int64_t step, double t, const model::VehicleState& v);
+  void flush();
+  // Ends the tables. status and error (completed | interrupted | failed, as summary.json)
+  // are in-out: "completed" flushes and closes every file, and a write that fails then makes
+  // it "failed" with that error. After a failure the rows not on disk are dropped; what
+  // cannot be recorded then (run.h5's status on a full disk) is added to the error.
+  void close(std::string& status, std::string& error);
+  void close() {  // a completed run (the tests)
+    std::string status = "completed", error;
+    close(status, error);
+    if (status != "completed") throw WriteError(error);
+  }
+  std::int64_t last_step() const { return last_step_; }  // the last step every table holds (-1: none)
+  const AlphaStats& alpha() const { return alpha_on_disk_; }
+  const stability::Certificate& certificate() const { return certificate_; }
+
+ private:
+  void row(std::size_t table, std::int64_t step, double t, std::initializer_list<double> values);
+  void fail(std::size_t failed_csv);
+  void commit();
+  std::array<std::optional<CsvWriter>, 4> csv_;  // in the order of run_tables.cpp's kTables
+  std::unique_ptr<RunH5> h5_;
+  std::int64_t flush_rows_;
+  int rows_in_step_ = 0;             // rows of the step being written
+  std::int64_t pending_steps_ = 0;   // complete steps not yet flushed
+  std::int64_t written_step_ = -1;   // the last complete step given
+  std::int64_t last_step_ = -1;      // the last step flushed everywhere
+  std::int64_t last_flush_ns_ = 0;
+  bool failed_ = false;              // a write failed: nothing more is written
+  bool closed_ = false;
+  AlphaTracker alpha_;
+  stability::CertificateTracker certificate_tracker_;
+  AlphaStats alpha_on_disk_;
+  stability::Certificate certificate_;  // as of last_step_
+};
+
 // What summary.json says. gyro-sim and the logger fill in the same fields the same way,
 // so that the two say the same thing after a failure too: what was written and reached
 // comes from last_step alone.
@@ -73,6 +106,9 @@ struct RunSummary {
   stability::Certificate certificate;  // stability_certificate, from the steps on disk
   std::int64_t last_step = -1;       // last step with every table row on disk
 
+  // last_step, alpha and certificate from what `tables` holds on disk (nullptr: the
+  // tables could not be created, nothing is on disk).
+  void take_tables(const RunTables* tables, const config::Scenario& scenario);
   // The rows written to each table: steps 0..last_step.
   std::int64_t rows() const { return last_step + 1; }
   // The simulated time reached: t of the last step on disk (0 before any).
@@ -81,7 +117,25 @@ struct RunSummary {
 
 // summary.json's text (dt_ns and the rest of the configuration from `scenario`).
 std::string summary_json(const config::Scenario& scenario, const RunSummary& summary);
-void write_summary(const std::string& dir, const config::Scenario& scenario, const RunSummary& summary);
+
+// summary.json, its space reserved when the run starts (summary.json.tmp, the length of
+// the summary's fixed text plus a margin), so that a full disk still lets it be written:
+// write() fills that space in place and renames it to summary.json (a reader never sees a
+// half-written summary; a killed writer leaves only summary.json.tmp). The reservation
+// holds on file systems that overwrite in place (ext4, xfs, tmpfs), not on copy-on-write
+// ones (btrfs, ZFS), and nothing holds on a file system gone read-only.
+class SummaryFile {
+ public:
+  SummaryFile(const std::string& dir, const config::Scenario& scenario);  // throws WriteError
+  ~SummaryFile();
+  SummaryFile(const SummaryFile&) = delete;
+  SummaryFile& operator=(const SummaryFile&) = delete;
+  void write(const config::Scenario& scenario, const RunSummary& summary);  // throws WriteError
+
+ private:
+  std::string path_, tmp_;
+  int fd_ = -1;
+};
 
 // PNG plots of alpha..delta and the torques against time, with gnuplot; the intervals where
 // the run left the region of the conditions (2.19) (certificate.outside) shaded on each

@@ -28,18 +28,23 @@ struct TableSpec {
 class RunH5 {
  public:
   RunH5(const std::string& path, const config::Scenario& scenario, const std::vector<TableSpec>& tables);
-  ~RunH5();  // closes without writing a status (a writer that never reached close() leaves "running")
+  ~RunH5();  // closes without a flush or a status (a writer that never reached close() leaves "running")
   RunH5(const RunH5&) = delete;
   RunH5& operator=(const RunH5&) = delete;
 
   // Buffers one row of `table` (values: the columns after step and t).
   void append(std::size_t table, std::int64_t step, double t, const double* values, std::size_t count);
-  // Whether a flush is due: 64 rows buffered in a table, or 100 ms since the last flush.
-  bool flush_due() const;
   // Writes the buffered rows and flushes the file: a reader sees every row appended so far.
+  // HDF5's errors are thrown as WriteError (naming the call, the file and HDF5's reason).
   void flush();
+  // Drops the buffered rows (the CSVs could not take them: run.h5 must not hold more).
+  void discard_pending();
   // Flushes, closes, and writes status and error into the root's attributes.
   void close(const std::string& status, const std::string& error);
+  // After a failed write of its own: closes and deletes the file. HDF5 may have written a
+  // dataset's new extent without its data (rows of zeros or garbage), and the file cannot
+  // be cut back to a row: no run.h5 is better than one that holds wrong numbers.
+  void abandon() noexcept;
 
  private:
   struct Table {
@@ -55,7 +60,6 @@ class RunH5 {
   std::string path_;
   std::int64_t file_ = -1;  // hid_t (hdf5.h stays out of this header)
   std::vector<Table> tables_;
-  std::int64_t last_flush_ns_ = 0;
   std::uint64_t rows_at_open_ = 0;  // rows of all tables when the file was last opened
 
   std::uint64_t table_rows() const;
