@@ -219,8 +219,9 @@ class Local:
                     if status in counts:
                         counts[status] += 1
                     if status != "completed":
-                        say(f"point {plan['points'][i]['id']}: {status}: "
-                            f"{(point_mod.read_point(point_mod.point_dir(directory, plan['points'][i]['id'])) or {}).get('reason')}")
+                        rec = point_mod.read_point(point_mod.point_dir(directory, plan["points"][i]["id"]))
+                        why = rec["reason"] if rec else f"point.py exited {proc.returncode} without a record (above)"
+                        say(f"point {plan['points'][i]['id']}: {status}: {why}")
             progress.show(counts["completed"], counts["failed"], len(self.running))
             time.sleep(POLL_S)
 
@@ -294,8 +295,10 @@ class Slurm:
     def _wait(self, job, directory, plan, progress):
         while True:
             states = self.active(job)
-            _, counts = to_run(directory, plan, False)
-            progress.show(counts["completed"], counts["failed"], states.count("R"))
+            # The records only (verifying every table each second would read them all).
+            recs = [point_mod.read_point(point_mod.point_dir(directory, p["id"])) for p in plan["points"]]
+            statuses = [r["status"] for r in recs if r]
+            progress.show(statuses.count("completed"), statuses.count("failed"), states.count("R"))
             if not states:
                 return
             time.sleep(1.0)
