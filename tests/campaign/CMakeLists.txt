@@ -9,7 +9,7 @@ function(gyrocosim_campaign_test name domain timeout)
   set_tests_properties(campaign.${name} PROPERTIES LABELS campaign TIMEOUT ${timeout} SKIP_RETURN_CODE 77)
 endfunction()
 
-gyrocosim_campaign_test(validation 216 120)
+gyrocosim_campaign_test(validation 216 120)   # no DDS, as local
 gyrocosim_campaign_test(local 217 120)
 gyrocosim_campaign_test(distributed 218 180)
 gyrocosim_campaign_test(resume 220 240)

@@ -6,6 +6,7 @@
 # equal gyro-sim's run of the point's scenario, byte for byte (the Slurm test compares its
 # points with gyro-sim too: so all three agree).
 source "$(dirname "${BASH_SOURCE[0]}")/lib.sh"
+two_domains
 
 file="$WORK/dist.yaml"
 write_campaign "$file" distributed "  vehicle.instruments.speed_bias: {values: [-0.5, 0.5]}"

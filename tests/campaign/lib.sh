@@ -6,10 +6,13 @@ CAMPAIGN_TESTS="$REPO/tests/campaign"
 TINY="$CAMPAIGN_TESTS/scenarios/tiny.yaml"
 PY=/usr/bin/python3   # Debian's: PyYAML, numpy, h5py, matplotlib (deploy/setup.sh)
 
-# Distributed points at concurrency 2 run on DOMAIN and DOMAIN + 1 (point.py, domain_locks):
-# the check on exit covers both.
-on_domain() {
-  pgrep -f -- "/gyro-[a-z-]+ .*--domain ($DOMAIN|$((DOMAIN + 1)))( |\$)" || true
+# two_domains: for a test whose distributed points run two at once, on DOMAIN and DOMAIN + 1
+# (point.py, domain_locks): the check on exit covers both (CMakeLists.txt gives it both).
+two_domains() {
+  on_domain() {
+    pgrep -f -- "/gyro-[a-z-]+ .*--domain ($DOMAIN|$((DOMAIN + 1)))( |\$)" || true
+  }
+  CLEANUP+=(second_domain_clean)
 }
 second_domain_clean() {
   local left
@@ -19,7 +22,6 @@ second_domain_clean() {
   rm -f $left
   return 1
 }
-CLEANUP+=(second_domain_clean)
 # The domains' locks in the test's work directory, not /tmp: other tests are not concerned.
 export GYROCOSIM_LOCK_DIR="$WORK"
 

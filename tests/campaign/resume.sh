@@ -11,6 +11,7 @@
 # Each time every point ends completed, campaign.csv has one row per point, and every point's
 # tables equal gyro-sim's on its scenario.
 source "$(dirname "${BASH_SOURCE[0]}")/lib.sh"
+two_domains
 
 paced="$WORK/paced.yaml"
 edit_scenario "$TINY" "$paced" "pace: fast=>pace: 20"

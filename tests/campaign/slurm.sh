@@ -11,6 +11,7 @@
 #     --engine slurm waits for that job instead of submitting another, and finds every
 #     point completed.
 source "$(dirname "${BASH_SOURCE[0]}")/lib.sh"
+two_domains
 
 skip() { echo "SKIP: $*" >&2; exit 77; }
 for p in munged munge unmunge slurmctld slurmd sbatch squeue sinfo scancel; do
