@@ -153,8 +153,14 @@ def plots(directory, plan, table):
         for p in plan["parameters"]:
             if series and p["key"] == series["key"]:
                 continue
+            # One series per value of the text parameter, else of another listed one (a grid's
+            # other axis), so that points of different settings are told apart.
+            by = series or next((q for q in plan["parameters"] if q["key"] != p["key"] and q["listed"] is not None
+                                 and 2 <= len(q["listed"]) <= 8), None)
+            lines = [(f"{by['key']}={v}", [r for r in done if r[by["key"]] == v]) for v in by["listed"]] \
+                if by else [(None, done)]
             fig, ax = plt.subplots(figsize=(6, 4))
-            for label, members in groups:
+            for label, members in lines:
                 pts = [(r[p["key"]], r[m]) for r in members if r[m] is not None]
                 if pts and all(isinstance(a, (int, float)) for a, _ in pts):
                     ax.plot([a for a, _ in pts], [b for _, b in pts], "o", ms=4, alpha=0.7, label=label)
@@ -165,8 +171,8 @@ def plots(directory, plan, table):
             ax.set_xlabel(p["key"])
             ax.set_ylabel(m)
             ax.set_title(f"{plan['name']}: {m} against {p['key']}")
-            if series:
-                ax.legend(fontsize=8)
+            if by:
+                ax.legend(fontsize=7)
             written.append(_save(fig, plt, os.path.join(directory, f"{m}_vs_{p['key']}.png")))
     return written
 
