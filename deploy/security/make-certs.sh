@@ -1,7 +1,9 @@
 #!/usr/bin/env bash
 # Makes the DDS Security material of one gyrocosim deployment with openssl: a test CA, one
 # identity per service, and the governance and permissions documents signed by the CA.
-#   deploy/security/make-certs.sh OUT_DIR [--days N] [--force]
+#   deploy/security/make-certs.sh OUT_DIR [--days N] [--force] [--rtps-protection KIND]
+#       [--metadata-protection KIND] [--data-protection KIND] [--discovery-protection KIND]
+#       [--liveliness-protection KIND]     KIND: NONE, SIGN or ENCRYPT
 # OUT_DIR/
 #   ca/ca.cert.pem          the CA certificate: identity CA and permissions CA (public)
 #   ca/ca.key.pem           the CA's private key: keep it on the machine that makes the
@@ -16,13 +18,25 @@
 # Validity: N days from now (default 365) for the certificates and the permission grants.
 set -euo pipefail
 
-usage() { echo "usage: $0 OUT_DIR [--days N] [--force]" >&2; exit 2; }
+usage() {
+  echo "usage: $0 OUT_DIR [--days N] [--force] [--{rtps,metadata,data,discovery,liveliness}-protection NONE|SIGN|ENCRYPT]" >&2
+  exit 2
+}
 die() { echo "make-certs.sh: $*" >&2; exit 1; }
 
+# The protection kinds of the governance. The defaults are the cheapest that still give
+# authentication of every participant, access control by topic, and confidentiality and
+# integrity of every data and status sample (data ENCRYPT: AES-GCM, which authenticates
+# too); what each costs: README.md, "Security" (deploy/bench/security.sh measures it).
+declare -A protection=([rtps]=NONE [metadata]=NONE [data]=ENCRYPT [discovery]=ENCRYPT [liveliness]=ENCRYPT)
 out="" days=365 force=0
 while [ $# -gt 0 ]; do
   case "$1" in
     --days) [ $# -ge 2 ] || usage; days="$2"; shift 2 ;;
+    --rtps-protection|--metadata-protection|--data-protection|--discovery-protection|--liveliness-protection)
+      [ $# -ge 2 ] || usage
+      [[ "$2" =~ ^(NONE|SIGN|ENCRYPT)$ ]] || die "$1 $2: expected NONE, SIGN or ENCRYPT"
+      kind="${1#--}"; protection[${kind%-protection}]="$2"; shift 2 ;;
     --force) force=1; shift ;;
     -h|--help) usage ;;
     -*) echo "make-certs.sh: unknown option $1" >&2; usage ;;
@@ -79,19 +93,21 @@ for s in "${services[@]}"; do identity "$s"; done
 rm -f "$out/ca/ca.cert.srl"
 
 # Governance: nobody joins without a certificate of this CA and a signed grant (join
-# access control); discovery, liveliness and every gyrocosim topic are encrypted
-# (AES-GCM), each RTPS message is signed; every topic (also any other one) is under read
-# and write access control, so what the permissions do not allow is refused.
+# access control); every topic (also any other one) is under read and write access
+# control, so what the permissions do not allow is refused; the protection kinds above
+# (by default every sample's payload encrypted with AES-GCM, the discovery of endpoints
+# and the liveliness messages too; the RTPS messages and submessage headers not).
+enabled() { [ "$1" = NONE ] && echo false || echo true; }
 topic_rule() {
   cat <<EOF
         <topic_rule>
           <topic_expression>$1</topic_expression>
-          <enable_discovery_protection>true</enable_discovery_protection>
-          <enable_liveliness_protection>true</enable_liveliness_protection>
+          <enable_discovery_protection>$(enabled "${protection[discovery]}")</enable_discovery_protection>
+          <enable_liveliness_protection>$(enabled "${protection[liveliness]}")</enable_liveliness_protection>
           <enable_read_access_control>true</enable_read_access_control>
           <enable_write_access_control>true</enable_write_access_control>
-          <metadata_protection_kind>ENCRYPT</metadata_protection_kind>
-          <data_protection_kind>ENCRYPT</data_protection_kind>
+          <metadata_protection_kind>${protection[metadata]}</metadata_protection_kind>
+          <data_protection_kind>${protection[data]}</data_protection_kind>
         </topic_rule>
 EOF
 }
@@ -104,9 +120,9 @@ cat > "$out/governance.xml" <<EOF
       $domains
       <allow_unauthenticated_participants>false</allow_unauthenticated_participants>
       <enable_join_access_control>true</enable_join_access_control>
-      <discovery_protection_kind>ENCRYPT</discovery_protection_kind>
-      <liveliness_protection_kind>ENCRYPT</liveliness_protection_kind>
-      <rtps_protection_kind>SIGN</rtps_protection_kind>
+      <discovery_protection_kind>${protection[discovery]}</discovery_protection_kind>
+      <liveliness_protection_kind>${protection[liveliness]}</liveliness_protection_kind>
+      <rtps_protection_kind>${protection[rtps]}</rtps_protection_kind>
       <topic_access_rules>
 $(topic_rule 'gyrocosim/*')
 $(topic_rule '*')
@@ -117,9 +133,15 @@ $(topic_rule '*')
 EOF
 
 # Permissions: one grant per identity (publishes, subscribes above), default DENY.
-# Every endpoint lives in the partition of its run (services/dds/participant.hpp).
+# Every endpoint lives in the partition of its run (services/dds/participant.hpp); each
+# service's writers also in gyrocosim.from.<its role>, which only its own grant allows:
+# in secure mode a Status speaks for a role only from a writer in that role's partition
+# (services/dds/include/gyrocosim/dds/session.hpp, "identity").
 topics() { local t; for t in "$@"; do printf '<topic>gyrocosim/%s</topic>' "$t"; done; }
 partitions='<partitions><partition>gyrocosim.run.*</partition></partitions>'
+from_partitions() {
+  printf '<partitions><partition>gyrocosim.run.*</partition><partition>gyrocosim.from.%s</partition></partitions>' "$1"
+}
 
 grant() {
   local name="$1" publish="$2" subscribe="$3"
@@ -130,7 +152,7 @@ grant() {
       <validity><not_before>$not_before</not_before><not_after>$not_after</not_after></validity>
       <allow_rule>
         $domains
-        <publish><topics>$(topics $publish)</topics>$partitions</publish>
+        <publish><topics>$(topics $publish)</topics>$(from_partitions "$name")</publish>
         <subscribe><topics>$(topics $subscribe)</topics>$partitions</subscribe>
       </allow_rule>
       <default>DENY</default>
@@ -160,4 +182,6 @@ done
 # Public files readable by the service accounts; private keys stay 0600.
 chmod 0755 "$out" "$out/ca" "${services[@]/#/$out/}"
 chmod 0644 "$out/ca/ca.cert.pem" "$out"/*.xml "$out"/*.p7s "$out"/*/cert.pem
-echo "make-certs.sh: CA, identities (${services[*]}), governance and permissions in $out"
+echo "make-certs.sh: CA, identities (${services[*]}), governance (protection: rtps ${protection[rtps]}," \
+     "metadata ${protection[metadata]}, data ${protection[data]}, discovery ${protection[discovery]}," \
+     "liveliness ${protection[liveliness]}) and permissions in $out"

@@ -10,4 +10,6 @@ target_link_libraries(gyrocosim_dds PUBLIC gyrocosim_idl gyrocosim::config gyroc
                       fastrtps fastcdr Threads::Threads)
 # Compiled into each program that links gyrocosim_dds, not into the archive (nothing
 # references it, so the linker would leave it out): see the file.
-target_sources(gyrocosim_dds INTERFACE ${CMAKE_CURRENT_SOURCE_DIR}/link/fastdds_thread_id.cpp)
+target_sources(gyrocosim_dds INTERFACE ${CMAKE_CURRENT_SOURCE_DIR}/link/fastdds_thread_id.cpp
+                                        ${CMAKE_CURRENT_SOURCE_DIR}/link/fastdds_session_key.cpp)
+target_link_libraries(gyrocosim_dds INTERFACE ${CMAKE_DL_LIBS})

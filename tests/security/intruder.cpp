@@ -22,12 +22,18 @@
 // run's members); it waits for their acknowledgement, prints one line per KIND
 //   sent KIND: WHAT acknowledged=0|1
 // and deletes the writer. The instance is gyro-intruder@host:pid/KIND, or with --spoof the
-// logger's own. Exit 1 if the run's Status is not seen or the readers do not match within
-// --duration.
+// copied member's own. --role R copies the Status of role R instead of the logger's;
+// --writer-partition NAME puts the writers in that partition too (the identity partitions
+// gyrocosim.from.<role> of tests/security/impersonation.sh). Exit 1 if the run's Status
+// is not seen or the readers do not match within --duration; exit 3, after printing
+// "writer=refused", if Fast DDS refuses to create the writer (access control).
 //   gyro-intruder --domain N --run-id ID --status-malformed KIND[,KIND...] [--spoof]
-//                 [--readers N] [--duration S] [--partition NAME]
+//                 [--role R] [--writer-partition NAME] [--readers N] [--duration S] [--partition NAME]
 //   KIND: role (7), state (42), step-negative (-5), step-huge (10^12), instance-empty,
-//         instance-control (escape sequences and control characters), run-id (run id + 1)
+//         instance-control (escape sequences and control characters), run-id (run id + 1),
+//         version-control (protocol version 99 and an instance of escape sequences: a refusal
+//         naming it), failed (state FAILED, a valid sample: a forged failure of that member),
+//         failed-control (the same with a message of escape sequences and control characters)
 // (An over-long instance cannot be sent: the IDL's string<63> is a fixed_string in C++.)
 #include <unistd.h>
 
@@ -76,6 +82,8 @@ struct Options {
   std::vector<std::string> malformed;  // the KINDs of --status-malformed; empty: torques mode
   bool spoof = false;
   int readers = 4;
+  std::uint32_t role = gyrocosim::msg::ROLE_LOGGER;  // whose Status the malformed ones copy
+  std::string writer_partition;
 };
 
 std::string run_partition(std::uint64_t run_id) {  // as services/dds participant.cpp
@@ -121,6 +129,15 @@ Options parse(int argc, char** argv) {
       if (o.malformed.empty()) throw std::invalid_argument("--status-malformed needs at least one KIND");
     } else if (arg == "--readers") {
       o.readers = std::stoi(value);
+    } else if (arg == "--role") {
+      const char* names[] = {"trajectory", "plant", "correction", "logger"};
+      bool found = false;
+      for (std::uint32_t r = 0; r < 4; ++r) {
+        if (value == names[r]) o.role = r, found = true;
+      }
+      if (!found) throw std::invalid_argument("--role " + value + ": expected trajectory, plant, correction or logger");
+    } else if (arg == "--writer-partition") {
+      o.writer_partition = value;
     } else {
       throw std::invalid_argument("unknown option " + arg);
     }
@@ -297,17 +314,30 @@ std::string malform(const std::string& kind, gyrocosim::msg::Status& s) {
     s.instance("gyro-\x1b[2J\x1b]0;owned\x07\r\nFAKE: ok\x7f\x01\x1b[31m@evil:1");
     return "an instance with escape sequences and control characters";
   }
+  // What a terminal would act on if a service printed it raw (see instance-control).
+  const char* hostile = "gyro-\x1b[2J\x1b]0;owned\x07\r\nFAKE: ok\x7f\x01\x1b[31m@evil:1";
+  if (kind == "version-control") {
+    s.protocol_version(99);
+    s.instance(hostile);
+    return "protocol version 99 and an instance with escape sequences and control characters";
+  }
+  if (kind == "failed" || kind == "failed-control") {
+    s.state(gyrocosim::msg::STATE_FAILED);
+    s.message(kind == "failed" ? "forged failure" : std::string("forged \x1b[2J\x1b]0;owned\x07\r\nFAKE: ok") + hostile);
+    return kind == "failed" ? "state FAILED (a forged failure)" : "state FAILED with a message of escape sequences";
+  }
   if (kind == "run-id") {
     s.run_id(s.run_id() + 1);
     return "run id of another run (this run's + 1) in this run's partition";
   }
   throw std::invalid_argument("unknown --status-malformed KIND '" + kind +
-                              "' (role, state, step-negative, step-huge, instance-empty, instance-control, run-id)");
+                              "' (role, state, step-negative, step-huge, instance-empty, instance-control, run-id,"
+                              " version-control, failed, failed-control)");
 }
 
-// The newest Status of the run's logger, read from the run's status topic (TRANSIENT_LOCAL:
-// there at once when the logger is up).
-gyrocosim::msg::Status logger_status(const Options& o, Dds& dds, fdds::Topic* topic, Clock::time_point deadline) {
+// The newest Status of the run's member with --role (the logger by default), read from the
+// run's status topic (TRANSIENT_LOCAL: there at once when it is up).
+gyrocosim::msg::Status member_status(const Options& o, Dds& dds, fdds::Topic* topic, Clock::time_point deadline) {
   fdds::DataReaderQos rqos;
   check(dds.subscriber->get_datareader_qos_from_profile("gyrocosim_status_reader", rqos),
         "reading the QoS profile 'gyrocosim_status_reader'");
@@ -318,7 +348,7 @@ gyrocosim::msg::Status logger_status(const Options& o, Dds& dds, fdds::Topic* to
   while (!have && g_stop.load() == 0 && Clock::now() < deadline) {
     fdds::SampleInfo info;
     while (reader->take_next_sample(&sample, &info) == ReturnCode::RETCODE_OK) {
-      if (info.valid_data && sample.run_id() == o.run_id && sample.role() == gyrocosim::msg::ROLE_LOGGER) {
+      if (info.valid_data && sample.run_id() == o.run_id && static_cast<std::uint32_t>(sample.role()) == o.role) {
         found = sample;
         have = true;
       }
@@ -328,7 +358,7 @@ gyrocosim::msg::Status logger_status(const Options& o, Dds& dds, fdds::Topic* to
   // Deleted before the writers are made: in one participant it would match them too.
   check(dds.subscriber->delete_datareader(reader), "deleting the status reader");
   if (!have) {
-    throw std::runtime_error("no Status of the logger of run " + std::to_string(o.run_id) + " seen in partition '" +
+    throw std::runtime_error("no Status of role " + std::to_string(o.role) + " of run " + std::to_string(o.run_id) + " seen in partition '" +
                              o.partition + "' within " + std::to_string(o.duration_s) + " s");
   }
   return found;
@@ -342,8 +372,8 @@ int status_mode(const Options& o, Dds& dds) {
     malform(kind, probe);  // an unknown KIND is refused before anything is sent
   }
   fdds::Topic* topic = dds.topic("gyrocosim/status", fdds::TypeSupport(new gyrocosim::msg::StatusPubSubType()));
-  const gyrocosim::msg::Status base = logger_status(o, dds, topic, deadline);
-  std::cout << "logger: " << printable(base.instance().to_string()) << " protocol " << base.protocol_version()
+  const gyrocosim::msg::Status base = member_status(o, dds, topic, deadline);
+  std::cout << "copied: " << printable(base.instance().to_string()) << " protocol " << base.protocol_version()
             << " step " << base.step() << std::endl;
   char host[256] = {0};
   if (gethostname(host, sizeof host - 1) != 0) host[0] = '\0';
@@ -368,7 +398,11 @@ int status_mode(const Options& o, Dds& dds) {
           ("gyro-intruder@" + std::string(host) + ":" + std::to_string(getpid()) + "/" + kind).substr(0, 63));
     const std::string what = malform(kind, sample);
     fdds::DataWriter* writer = dds.publisher->create_datawriter(topic, wqos);
-    if (writer == nullptr) throw std::runtime_error("creating a writer of gyrocosim/status failed");
+    if (writer == nullptr) {
+      std::cout << "writer=refused" << std::endl;
+      for (auto& [w, unused] : writers) dds.publisher->delete_datawriter(w);
+      return 3;
+    }
     writers.emplace_back(writer, sample);
     fdds::PublicationMatchedStatus matched;
     do {
@@ -419,6 +453,7 @@ int run(const Options& o) {
       publisher_qos.partition().push_back(o.partition.c_str());
       subscriber_qos.partition().push_back(o.partition.c_str());
     }
+    if (!o.writer_partition.empty()) publisher_qos.partition().push_back(o.writer_partition.c_str());
     dds.publisher = dds.participant->create_publisher(publisher_qos);
     dds.subscriber = dds.participant->create_subscriber(subscriber_qos);
     if (dds.publisher == nullptr || dds.subscriber == nullptr)
@@ -444,7 +479,7 @@ int main(int argc, char** argv) {
     std::cerr << "gyro-intruder: " << e.what() << "\nusage: gyro-intruder --domain N --run-id ID --steps N"
               << " --dt-ns N [--duration S] [--partition NAME]\n"
               << "       gyro-intruder --domain N --run-id ID --status-malformed KIND[,KIND...] [--spoof]"
-              << " [--readers N] [--duration S] [--partition NAME]\n";
+              << " [--role R] [--writer-partition NAME] [--readers N] [--duration S] [--partition NAME]\n";
     return 2;
   }
   struct sigaction action {};

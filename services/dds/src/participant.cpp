@@ -3,8 +3,11 @@
 #include <cstdio>
 #include <cstdlib>
 #include <iostream>
+#include <mutex>
 
 #include <fastdds/dds/domain/DomainParticipantFactory.hpp>
+#include <fastdds/dds/domain/DomainParticipantListener.hpp>
+#include <fastdds/rtps/builtin/data/WriterProxyData.h>
 
 #include "gyrocosim/dds/error.hpp"
 #include "gyrocosim/dds/test_hooks.hpp"
@@ -40,18 +43,52 @@ std::string run_partition(std::uint64_t run_id) {
   return text;
 }
 
-Participant::Participant(int domain, const std::string& name, const std::string& partition) : name_(name) {
+std::string role_partition(const std::string& role_name) { return "gyrocosim.from." + role_name; }
+
+// The partitions of every remote writer discovered, by GUID (a Fast DDS thread writes, the
+// main thread reads). Fast DDS 2.9.1's DataReader::get_matched_publication_data() is not
+// implemented, so this is where a reader learns who a writer is.
+class Participant::DiscoveryListener : public fdds::DomainParticipantListener {
+ public:
+  void on_publisher_discovery(fdds::DomainParticipant*, eprosima::fastrtps::rtps::WriterDiscoveryInfo&& info) override {
+    // Kept when the writer leaves: its last samples (a FAILED, say) may be taken after that.
+    // A run discovers a handful of writers, so the map stays small.
+    std::lock_guard<std::mutex> lock(mutex_);
+    writers_[eprosima::fastrtps::rtps::InstanceHandle_t(info.info.guid())] = info.info.m_qos.m_partition.names();
+  }
+  std::optional<std::vector<std::string>> find(const eprosima::fastrtps::rtps::InstanceHandle_t& handle) const {
+    std::lock_guard<std::mutex> lock(mutex_);
+    auto found = writers_.find(handle);
+    if (found == writers_.end()) return std::nullopt;
+    return found->second;
+  }
+
+ private:
+  mutable std::mutex mutex_;
+  std::map<eprosima::fastrtps::rtps::InstanceHandle_t, std::vector<std::string>> writers_;
+};
+
+Participant::Participant(int domain, const std::string& name, const std::string& partition,
+                         const std::string& writer_partition)
+    : name_(name), discovery_(std::make_unique<DiscoveryListener>()) {
   auto* factory = fdds::DomainParticipantFactory::get_instance();
   fdds::DomainParticipantQos qos;
   check(factory->get_participant_qos_from_profile(kParticipantProfile, qos),
         std::string("reading the participant profile '") + kParticipantProfile + "'");
   qos.name(name);
+  for (const auto& property : qos.properties().properties()) {
+    if (property.name() == "dds.sec.access.plugin" && !property.value().empty()) secure_ = true;
+  }
   lossy_ = use_lossy_transport_if_asked(qos, name);
-  participant_ = check_created(factory->create_participant(static_cast<fdds::DomainId_t>(domain), qos),
+  // StatusMask none: discovery is reported all the same, and no entity's status (above
+  // all data_on_readers, which would replace the readers' on_data_available) comes here.
+  participant_ = check_created(factory->create_participant(static_cast<fdds::DomainId_t>(domain), qos,
+                                                           discovery_.get(), fdds::StatusMask::none()),
                                "the DDS participant on domain " + std::to_string(domain));
   try {
     fdds::PublisherQos publisher_qos = fdds::PUBLISHER_QOS_DEFAULT;
     publisher_qos.partition().push_back(partition.c_str());
+    if (!writer_partition.empty()) publisher_qos.partition().push_back(writer_partition.c_str());
     publisher_ = check_created(participant_->create_publisher(publisher_qos), "the publisher");
     fdds::SubscriberQos subscriber_qos = fdds::SUBSCRIBER_QOS_DEFAULT;
     subscriber_qos.partition().push_back(partition.c_str());
@@ -74,6 +111,11 @@ Participant::~Participant() {
   report(participant_->delete_contained_entities(), "deleting the participant's remaining entities");
   report(fdds::DomainParticipantFactory::get_instance()->delete_participant(participant_),
          "deleting the participant");
+}
+
+std::optional<std::vector<std::string>> Participant::writer_partitions(
+    const eprosima::fastrtps::rtps::InstanceHandle_t& publication) const {
+  return discovery_->find(publication);
 }
 
 fdds::Topic* Participant::topic(const std::string& name, fdds::TypeSupport type) {

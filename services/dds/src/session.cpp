@@ -125,7 +125,8 @@ Session::Session(const SessionConfig& config)
       listener_(std::make_unique<StatusListener>()),
       assert_period_(std::chrono::duration_cast<Clock::duration>(
           std::chrono::duration<double>(config.liveliness_timeout / 4))) {
-  participant_ = std::make_unique<Participant>(config.domain, instance_, run_partition(config.run_id));
+  participant_ = std::make_unique<Participant>(config.domain, instance_, run_partition(config.run_id),
+                                               role_partition(role_name(config.role)));
   fdds::Topic* topic = participant_->topic(kStatusTopic, fdds::TypeSupport(new msg::StatusPubSubType()));
 
   fdds::DataWriterQos wqos = status_writer_qos(*participant_, config.liveliness_timeout);
@@ -237,10 +238,54 @@ void Session::act(const federation::Action& action) {
   }
 }
 
+bool Session::speaks_for_its_role(const msg::Status& status, const InstanceHandle& writer, bool& known) {
+  known = true;
+  // An unknown role is the protocol's to report (check_status).
+  if (status.role() > msg::ROLE_LOGGER) return true;
+  const std::optional<std::vector<std::string>> partitions = participant_->writer_partitions(writer);
+  if (!partitions) {
+    known = false;
+    return false;
+  }
+  const std::string expected = role_partition(role_name(status.role()));
+  for (const auto& p : *partitions) {
+    if (p == expected) return true;
+  }
+  const federation::WriterId id = writer_id(writer);
+  if (std::find(impostors_.begin(), impostors_.end(), id) == impostors_.end()) {
+    impostors_.push_back(id);
+    std::string list;
+    for (const auto& p : *partitions) list += (list.empty() ? "'" : ", '") + federation::escaped(p) + "'";
+    std::ostringstream guid;
+    guid << eprosima::fastrtps::rtps::iHandle2GUID(writer);
+    std::cerr << config_.program << ": warning: topic '" << kStatusTopic << "': ignoring the samples of writer "
+              << guid.str() << ": it claims role " << role_name(status.role()) << " (instance '"
+              << federation::escaped(status.instance().to_string()) << "') but is not in partition '" << expected
+              << "', which only that role's identity may publish in (its partitions: "
+              << (list.empty() ? std::string("none") : list) << "): another identity speaking for that role\n";
+  }
+  return false;
+}
+
 void Session::take_status() {
   msg::Status status;
   fdds::SampleInfo info;
   const federation::WriterId own = writer_id(status_writer_->get_instance_handle());
+  const bool secure = participant_->secure();
+  // Secure: those whose writer's discovery was not seen when they came, in order.
+  std::vector<InstanceHandle> waiting;
+  for (std::size_t n = unverified_.size(); n > 0; --n) {
+    auto [sample, writer] = unverified_.front();
+    unverified_.pop_front();
+    bool known = true;
+    const bool waits = std::find(waiting.begin(), waiting.end(), writer) != waiting.end();
+    if (!waits && speaks_for_its_role(sample, writer, known)) {
+      act(protocol_.on_status(from_msg(sample), writer_id(writer)));
+    } else if (waits || !known) {
+      waiting.push_back(writer);
+      unverified_.emplace_back(sample, writer);
+    }
+  }
   for (;;) {
     ReturnCode rc = status_reader_->take_next_sample(&status, &info);
     if (rc == ReturnCode::RETCODE_NO_DATA) return;
@@ -248,6 +293,17 @@ void Session::take_status() {
     if (!info.valid_data) continue;
     const federation::WriterId writer = writer_id(info.publication_handle);
     if (writer == own) continue;
+    if (secure) {
+      bool known = true;
+      const bool waits = std::find(waiting.begin(), waiting.end(), info.publication_handle) != waiting.end();
+      if (waits || !speaks_for_its_role(status, info.publication_handle, known)) {
+        if (waits || !known) {
+          waiting.push_back(info.publication_handle);
+          unverified_.emplace_back(status, info.publication_handle);
+        }
+        continue;
+      }
+    }
     act(protocol_.on_status(from_msg(status), writer));
   }
 }

@@ -6,7 +6,9 @@
 #include <cstdint>
 #include <map>
 #include <memory>
+#include <optional>
 #include <string>
+#include <vector>
 
 #include <fastdds/dds/domain/DomainParticipant.hpp>
 #include <fastdds/dds/publisher/Publisher.hpp>
@@ -36,11 +38,19 @@ class LossyTransport;
 // any sample is sent). An observer that lists the runs subscribes to kAnyRunPartition.
 std::string run_partition(std::uint64_t run_id);  // "gyrocosim.run.<16 hex digits>"
 inline constexpr const char* kAnyRunPartition = "gyrocosim.run.*";
+// Identity: each member's writers are also in "gyrocosim.from.<role>", a partition that only
+// that role's identity is granted to publish in (deploy/security/make-certs.sh). With DDS
+// Security on, Fast DDS refuses a writer in a partition its grant does not allow, locally
+// and in every peer (the permissions are signed by the CA and tied to the authenticated
+// certificate), so a writer's partitions say which identity it speaks for.
+std::string role_partition(const std::string& role_name);  // "gyrocosim.from.<role>"
 
 class Participant {
  public:
-  // The publisher and the subscriber are in `partition` (run_partition or kAnyRunPartition).
-  Participant(int domain, const std::string& name, const std::string& partition);
+  // The publisher and the subscriber are in `partition` (run_partition or kAnyRunPartition);
+  // the publisher also in `writer_partition` if not empty (role_partition).
+  Participant(int domain, const std::string& name, const std::string& partition,
+              const std::string& writer_partition = {});
   ~Participant();
   Participant(const Participant&) = delete;
   Participant& operator=(const Participant&) = delete;
@@ -51,8 +61,18 @@ class Participant {
   // The topic of that name, created (and its type registered) on first use.
   eprosima::fastdds::dds::Topic* topic(const std::string& name, eprosima::fastdds::dds::TypeSupport type);
 
+  // Whether the profile turns DDS Security on (an access control plugin is set).
+  bool secure() const { return secure_; }
+  // The partitions of a remote writer as its discovery announced them (the publication
+  // handle of a sample), or nothing if it has not been discovered (yet).
+  std::optional<std::vector<std::string>> writer_partitions(
+      const eprosima::fastrtps::rtps::InstanceHandle_t& publication) const;
+
  private:
+  class DiscoveryListener;
   std::string name_;
+  bool secure_ = false;
+  std::unique_ptr<DiscoveryListener> discovery_;  // outlives participant_
   eprosima::fastdds::dds::DomainParticipant* participant_ = nullptr;
   eprosima::fastdds::dds::Publisher* publisher_ = nullptr;
   eprosima::fastdds::dds::Subscriber* subscriber_ = nullptr;

@@ -23,9 +23,16 @@
 //           role get past start-up all the same (discovery showed it the others before
 //           the instance that has its role), the readers take samples only from the
 //           participants of the run's members (from_member).
+// identity  with DDS Security on, a Status is taken as the word of a role only from a
+//           writer in the partition role_partition(role), which only that role's identity
+//           may publish in (participant.hpp): the logger's valid identity claiming to be
+//           the plant is ignored with one warning per writer, and the run goes on. Data
+//           samples are covered too: each data topic is granted to one identity only, and
+//           from_member ties a sample to the participant whose Status was so checked.
 #include <atomic>
 #include <chrono>
 #include <cstdint>
+#include <deque>
 #include <functional>
 #include <memory>
 #include <mutex>
@@ -173,6 +180,10 @@ class Session {
   // Prints why this service stops (at once: detection times are read from it), throws PeerError.
   [[noreturn]] void stop_because(const std::string& reason);
   void take_status();
+  // Secure: the Status's claimed role is its writer's (identity above); false if it is not
+  // (warned once per writer) or its writer is not discovered yet (then `known` is false).
+  bool speaks_for_its_role(const msg::Status& status, const eprosima::fastrtps::rtps::InstanceHandle_t& writer,
+                           bool& known);
   void check_lost();
   std::size_t status_writers_matched() const;
   std::string own_unmatched() const;
@@ -185,6 +196,10 @@ class Session {
   eprosima::fastdds::dds::DataWriter* status_writer_ = nullptr;
   eprosima::fastdds::dds::DataReader* status_reader_ = nullptr;
   std::vector<Endpoint*> endpoints_;
+  // Secure: samples whose writer's discovery has not been seen yet, taken again at the next
+  // poll in the order they came; and the writers warned about for speaking for another role.
+  std::deque<std::pair<msg::Status, eprosima::fastrtps::rtps::InstanceHandle_t>> unverified_;
+  std::vector<federation::WriterId> impostors_;
   std::function<void()> idle_hook_;
   // What this service last announced, said again every quarter lease.
   std::optional<msg::State> announced_;
