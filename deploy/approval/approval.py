@@ -135,7 +135,8 @@ def limit(kind, lat, craft=None):
     value, secant, source, note = LIMITS[kind]
     scaled = value / math.cos(math.radians(lat)) if secant else value
     src = source or CRAFT[craft]["standard"]
-    return scaled, f"{value:g} deg{' x sec(lat)' if secant else ''}" if kind != "settle_time_h" else "6 h", src, note
+    text = "" if kind == "settle_time_h" or not secant else f" ({value:g} deg x sec {lat:g} deg)"
+    return scaled, text, src, note
 
 
 def row(test, condition, measured, unit, lim, passed, extra=None):
@@ -256,15 +257,18 @@ def groups(law, short):
             # The instruments at the limits: a speed log 2 % of 20 kn off (A.824(19): 2 % or
             # 0.2 kn), a latitude input 1 deg off (no figure found: our choice, uncertain).
             log_err = 0.02 * v
-            out.append(Group("speed-log-ship", lambda lat, course, speed_bias: steady(lat, course, speed_bias=speed_bias),
+            # Default arguments bind this craft's functions (the loop rebinds the names).
+            out.append(Group("speed-log-ship", lambda lat, course, speed_bias, steady=steady:
+                             steady(lat, course, speed_bias=speed_bias),
                              [("vehicle.start.lat_deg", "lat", [30.0, 60.0, 70.0]), ("vehicle.legs.0.course_deg", "course", [0.0]),
                               ("vehicle.instruments.speed_bias", "speed_bias", [-log_err, log_err])],
-                             lambda runs: judge_steady(runs, kind="speed-log error", what=lambda val:
+                             lambda runs, judge_steady=judge_steady: judge_steady(runs, kind="speed-log error", what=lambda val:
                                                        f"speed log {val['speed_bias'] / KNOT:+.2f} kn (A.824: 2 %)")))
-            out.append(Group("lat-input-ship", lambda lat, course, lat_bias: steady(lat, course, lat_bias=lat_bias),
+            out.append(Group("lat-input-ship", lambda lat, course, lat_bias, steady=steady:
+                             steady(lat, course, lat_bias=lat_bias),
                              [("vehicle.start.lat_deg", "lat", [30.0, 60.0, 70.0]), ("vehicle.legs.0.course_deg", "course", [0.0]),
                               ("vehicle.instruments.lat_bias_deg", "lat_bias", [-1.0, 1.0])],
-                             lambda runs: judge_steady(runs, kind="latitude-input error", what=lambda val:
+                             lambda runs, judge_steady=judge_steady: judge_steady(runs, kind="latitude-input error", what=lambda val:
                                                        f"latitude input {val['lat_bias']:+g} deg (our choice)")))
     return out
 
@@ -375,12 +379,22 @@ def main():
         f.write(f"# Approval suite: law `{a.law}`{' (short form)' if a.short else ''}\n\n"
                 f"{passed} of {len(rows)} tests pass; {sum(len(r) for r in all_runs.values())} runs "
                 f"({a.runner}), {wall:.0f} s wall. The figure is the gyrosphere's azimuth error alpha.\n\n")
-        f.write("| test | condition | measured | limit | source | result |\n|---|---|---|---|---|---|\n")
+        f.write("Summary (the worst condition of each test: the largest measured / limit):\n\n"
+                "| test | conditions | passed | worst measured | its limit | at |\n|---|---|---|---|---|---|\n")
+        kinds = {}
+        for r in rows:
+            kinds.setdefault(r["test"], []).append(r)
+        for test, rs in kinds.items():
+            worst = max(rs, key=lambda r: math.inf if r["measured"] is None else r["measured"] / r["limit"])
+            f.write(f"| {test} | {len(rs)} | {sum(r['pass'] for r in rs)} | {fmt(worst['measured'], worst['unit'])}"
+                    f"{' (classical %.3g)' % abs(worst['classical_deg']) if uncorrected and 'classical_deg' in worst else ''}"
+                    f" | {worst['limit']:.3g} {worst['unit']} | {worst['condition']} |\n")
+        f.write("\nEvery condition:\n\n| test | condition | measured | limit | source | result |\n|---|---|---|---|---|---|\n")
         for r in rows:
             measured = fmt(r["measured"], r["unit"])
             if uncorrected and "classical_deg" in r:
                 measured += f" (classical {abs(r['classical_deg']):.3g})"
-            lim = f"{r['limit']:.3g} {r['unit']} ({r['limit_text']})"
+            lim = f"{r['limit']:.3g} {r['unit']}{r['limit_text']}"
             f.write(f"| {r['test']} | {r['condition']} | {measured} | {lim} | {r['source']} ({r['certainty']}) | "
                     f"{'pass' if r['pass'] else '**FAIL**'} |\n")
         f.write("\nPlots: " + ", ".join(f"plots/{n}.png" for n in all_runs) + "\n\nSources:\n\n")
