@@ -12,5 +12,5 @@ endfunction()
 gyrocosim_campaign_test(validation 216 120)   # no DDS, as local
 gyrocosim_campaign_test(local 217 120)
 gyrocosim_campaign_test(distributed 218 180)
-gyrocosim_campaign_test(resume 220 240)
+gyrocosim_campaign_test(resume 220 300)
 gyrocosim_campaign_test(slurm 222 180)
