@@ -115,12 +115,12 @@ def metrics(directory, summary, user_metrics):
     return values
 
 
-def _die_with_parent():
+def die_with_parent():
     # PR_SET_PDEATHSIG: if this program is SIGKILLed, its run gets SIGTERM and stops.
     ctypes.CDLL(None, use_errno=True).prctl(1, signal.SIGTERM)
 
 
-def classify(mode, code, log_text, summary):
+def classify(code, log_text, summary):
     """(status, reason): completed, failed (the point's own failure: kept, --retry-failed reruns
     it) or interrupted (a signal, a killed service: the point is run again on --resume)."""
     if code == 0:
@@ -203,7 +203,7 @@ def run(campaign_dir, index, domain, slots):
         for fd in locks:   # every process of the run holds the locks while it lives
             os.set_inheritable(fd, True)
         child = subprocess.Popen(command, stdin=subprocess.DEVNULL, stdout=log, stderr=subprocess.STDOUT,
-                                 env=env, pass_fds=tuple(locks), preexec_fn=_die_with_parent)
+                                 env=env, pass_fds=tuple(locks), preexec_fn=die_with_parent)
 
         def forward(signum, _frame):
             child.send_signal(signal.SIGTERM)
@@ -220,7 +220,7 @@ def run(campaign_dir, index, domain, slots):
             summary = json.load(f)
     except (OSError, ValueError):
         pass
-    status, reason = classify(plan["mode"], code, log_text, summary)
+    status, reason = classify(code, log_text, summary)
     if status == "completed":
         problem = verify(directory)
         if problem:

@@ -2,7 +2,6 @@
 the printed table and the plots (PNG, matplotlib's Agg backend: no display needed)."""
 import csv
 import hashlib
-import json
 import math
 import os
 

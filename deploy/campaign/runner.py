@@ -57,10 +57,6 @@ def _duration(s):
     return f"{s // 3600}h{s % 3600 // 60:02d}m" if s >= 3600 else f"{s // 60}m{s % 60:02d}s"
 
 
-def _die_with_parent():
-    point_mod._die_with_parent()
-
-
 def lock_campaign(directory):
     """One runner per campaign directory (flock, released by the kernel when the runner dies)."""
     fd = os.open(os.path.join(directory, ".runner.lock"), os.O_RDWR | os.O_CREAT, 0o644)
@@ -211,7 +207,7 @@ class Local:
                 self.running[i] = subprocess.Popen(
                     [sys.executable, os.path.join(point_mod.HERE, "point.py"), directory, str(i),
                      "--domain", str(self.domain), "--slots", str(self.concurrency)],
-                    stdin=subprocess.DEVNULL, preexec_fn=_die_with_parent)
+                    stdin=subprocess.DEVNULL, preexec_fn=point_mod.die_with_parent)
             for i, proc in list(self.running.items()):
                 if proc.poll() is not None:
                     del self.running[i]
