@@ -152,6 +152,22 @@ TEST(Monitor, SilentMemberAndEnd) {
   EXPECT_NE(f.find("\"kind\":\"end\""), std::string::npos);
 }
 
+TEST(Monitor, EveryRunOnTheDomainThePagePicksOne) {
+  Options o;  // no --run-id
+  Monitor m(o, nullptr, 0);
+  m.on_status(status(federation::Role::plant, federation::State::running, 3, "gyro-plant@a:1", 0x1), writer(1), 0);
+  Cursor one;
+  EXPECT_NE(m.frame(one, nullptr, 0).find("\"run\":{\"id\":\"0x0000000000000001\""), std::string::npos);
+  m.on_status(status(federation::Role::plant, federation::State::running, 3, "gyro-plant@b:2", 0x2), writer(2), 0);
+  Cursor none;
+  const std::string list = m.frame(none, nullptr, 0);
+  EXPECT_NE(list.find("\"run\":null"), std::string::npos) << list;  // two runs: the page lists them
+  EXPECT_EQ(count(list, "\"members\":1"), 2u);
+  const std::uint64_t second = 0x2;
+  Cursor picked;
+  EXPECT_NE(m.frame(picked, &second, 0).find("\"run\":{\"id\":\"0x0000000000000002\""), std::string::npos);
+}
+
 TEST(Monitor, RunDirectory) {
   const auto dir = std::filesystem::temp_directory_path() / ("monitor_test_" + std::to_string(::getpid()));
   std::filesystem::create_directories(dir);

@@ -43,7 +43,7 @@ async function waitFor(page, what, fn, timeoutMs, ...args) {
     executablePath: "/usr/bin/chromium", headless: true,
     args: ["--no-sandbox", "--disable-gpu", "--no-first-run", "--disable-extensions", "--disable-background-networking"],
   });
-  const timer = setTimeout(() => fail("the browser test took over 90 s"), 90000);
+  const timer = setTimeout(() => fail("the browser test took over 180 s"), 180000);
   try {
     const page = await browser.newPage();
     await page.setViewport({ width: 1280, height: 1000 });
@@ -78,7 +78,12 @@ async function waitFor(page, what, fn, timeoutMs, ...args) {
       seen.steps = [a, b];
       await waitFor(page, "the certificate badge never showed", () =>
         /^certificate: (inside now|OUTSIDE now)/.test(document.getElementById("certificate").textContent), 10000);
-      if (readmeShot) await page.screenshot({ path: readmeShot, fullPage: true });
+      if (readmeShot) {
+        // README_SHOT_STEP: the README's screenshot later in the run (after its manoeuvres).
+        const at = Number(process.env.README_SHOT_STEP || 0);
+        if (at > 0) await waitFor(page, "the run never reached step " + at, (k) => window.monitor.step >= k, 120000, at);
+        await page.screenshot({ path: readmeShot, fullPage: true });
+      }
     }
     // The lines drawn: alpha (red) on the angles plot, speed (blue) on the vehicle plot, the track (blue).
     await waitFor(page, "the plots were not drawn", (sel) => {

@@ -17,7 +17,7 @@ NODE_MODULES="$REPO/deploy/monitor/node_modules"
 # 1800 steps: at 15 x real time 12 s, time for the page to see every member (each
 # re-announces every 1.25 s) and the steps move; at 20 x 9 s for the HTTP cases.
 pace=20
-[ "$mode" = browser_live ] && pace="${MONITOR_PACE:-15}"  # MONITOR_PACE=3: a slow run for the README's screenshot
+[ "$mode" = browser_live ] && pace="${MONITOR_PACE:-15}"  # the README's screenshot: MONITOR_PACE=8 README_SHOT_STEP=1000
 scenario="$WORK/paced.yaml"
 edit_scenario "$SCENARIOS/flight_short.yaml" "$scenario" "pace: fast=>pace: $pace"
 "$BIN/gyro-sim" "$scenario" --out "$WORK/local" > "$WORK/local.log" 2>&1 || fail "gyro-sim: $(cat "$WORK/local.log")"
