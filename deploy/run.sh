@@ -237,6 +237,11 @@ for i in "${!services[@]}"; do
 done
 [ -z "$interrupted" ] || echo "run.sh: interrupted:$interrupted" >&2
 [ -z "$others" ] || echo "run.sh: stopped because of it:$others (logs in $logs)" >&2
+# A secure start-up that stalled (Fast DDS 2.9.1) is started again by the launch scripts
+# themselves, once (launch/common.sh, gyrocosim_run_retrying_startup): said here too.
+retried="$(grep -l 'NOTE: the secure start-up stalled' "$logs"/*.log 2>/dev/null | xargs -r -n 1 basename | sed 's/\.log$//' | tr '\n' ' ')"
+[ -z "$retried" ] || echo "run.sh: the secure start-up stalled (Fast DDS 2.9.1's secure discovery); started once more by" \
+                          "the launch scripts: ${retried% } (see $logs)" >&2
 if [ -n "$culprits$others$interrupted" ]; then
   if [ -z "$culprits" ] && [ -n "$lost" ]; then culprits=" $lost (lost)"; fi
   die "the run failed:${culprits:-$others$interrupted} (run directory: $out)"

@@ -15,6 +15,9 @@
 #     FILE              the path of an XML file (with a "/" or ending in .xml), as it is.
 #   If GYROCOSIM_PROFILE is not set and FASTRTPS_DEFAULT_PROFILES_FILE is, that file is used
 #   as it is.
+#   GYROCOSIM_STARTUP_RETRY  with a secure profile, a loop member that stalls in start-up
+#                       (Fast DDS 2.9.1) is started once more (default 1; 0: never):
+#                       gyrocosim_run_retrying_startup below
 #   GYROCOSIM_RUNTIME_DIR  where the rendered secure profiles go (default
 #                       ${XDG_RUNTIME_DIR:-/tmp}/gyrocosim-<uid>); XML has no variables, so a
 #                       service's key and certificate paths are written into a copy of
@@ -145,5 +148,60 @@ gyrocosim_launch() {
   fi
   gyrocosim_launch_options "$@"
   gyrocosim_profile_setup "$service"
+  case "${GYROCOSIM_PROFILE:-}" in
+    *secure) gyrocosim_is_role "$service" && [ "${GYROCOSIM_STARTUP_RETRY:-1}" != 0 ] &&
+               gyrocosim_run_retrying_startup "$service" "$bin" ;;
+  esac
   exec "$bin" "${GYROCOSIM_ARGS[@]}"
+}
+
+gyrocosim_is_role() {
+  local r
+  source "$(dirname "${BASH_SOURCE[0]}")/roles.sh"
+  for r in "${GYROCOSIM_ROLES[@]}"; do [ "$r" = "$1" ] && return 0; done
+  return 1
+}
+
+# gyrocosim_run_retrying_startup SERVICE PROGRAM: runs PROGRAM with GYROCOSIM_ARGS and exits
+# with its code; once, if it stopped in start-up the way Fast DDS 2.9.1's secure discovery
+# now and then stalls (two services never match, or one never discovers another, within
+# cosim.peer_timeout: deploy/security/startup-failure.ere), says so and starts it again.
+# Every member of the run does the same at about the same moment (the first to time out
+# fails, the others stop on its FAILED at once), so they meet again; a user or a systemd
+# unit never has to start a secure run twice. GYROCOSIM_STARTUP_RETRY=0 turns it off.
+# The program's stderr goes through tee (kept to read its last words); SIGINT, SIGTERM and
+# SIGHUP are passed on to it, so that it stops as if it had been exec'ed.
+gyrocosim_run_retrying_startup() {
+  local service="$1" bin="$2" ere attempt code child words
+  ere="$(cd "$(dirname "${BASH_SOURCE[0]}")/../security" && pwd)/startup-failure.ere"
+  words="$(mktemp "${TMPDIR:-/tmp}/gyrocosim-$service-stderr.XXXXXX")"
+  for attempt in 1 2; do
+    : > "$words"
+    "$bin" "${GYROCOSIM_ARGS[@]}" 2> >(tee -a "$words" >&2) &
+    child=$!
+    trap 'kill -INT "$child" 2>/dev/null' INT
+    trap 'kill -TERM "$child" 2>/dev/null' TERM
+    trap 'kill -HUP "$child" 2>/dev/null' HUP
+    # wait returns early (> 128) when a trapped signal arrives: wait again until it exits.
+    while :; do
+      code=0
+      wait "$child" || code=$?
+      kill -0 "$child" 2>/dev/null || break
+    done
+    trap - INT TERM HUP
+    wait  # tee, so that every word is in $words
+    if [ "$attempt" = 1 ] && { [ "$code" = 1 ] || [ "$code" = 2 ]; } && grep -qEf "$ere" "$words"; then
+      echo "launch/$service.sh: NOTE: the secure start-up stalled (Fast DDS 2.9.1's secure discovery left" \
+           "services unmatched within the peer timeout, above): starting gyro-$service once more" \
+           "in ${GYROCOSIM_STARTUP_RETRY_DELAY:-4} s" >&2
+      # Not before the other members' first instances are gone: a new instance would take
+      # their last words (FAILED, STOPPED) for the failure of the new run and stop again.
+      # They leave within about a second of the first failure (the way out, README).
+      sleep "${GYROCOSIM_STARTUP_RETRY_DELAY:-4}"
+      continue
+    fi
+    break
+  done
+  rm -f "$words"
+  exit "$code"
 }

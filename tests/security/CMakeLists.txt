@@ -29,3 +29,4 @@ gtest_discover_tests(fastdds_session_key_test DISCOVERY_TIMEOUT 60 PROPERTIES LA
 
 # Issue 19 (domains 191-199): a valid identity speaking for another role.
 gyrocosim_security_test(impersonation 191)
+gyrocosim_security_test(startup_retry 192)
