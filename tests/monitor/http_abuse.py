@@ -4,7 +4,8 @@ the page of a page that is open meanwhile.
   http_abuse.py PORT
 Cases: a malformed request line, an over-long URL, an over-long header, unknown paths, '..' in
 a path (raw and %2e%2e), methods that would change something, a bad run id, one page too many,
-200 connections opened at once and dropped (half of them after a partial request). Meanwhile a
+200 connections opened at once and dropped, then 200 held open (half of them after a partial
+request), a request never finished (408 after 5 s). Meanwhile a
 page (an SSE stream) is read: no gap between its frames may exceed MAX_GAP_S, and a snapshot
 asked for during the 200 connections must come within MAX_GAP_S.
 """
@@ -40,9 +41,9 @@ def request(raw, timeout=5.0):
     return int(line.split()[1]) if line.startswith("HTTP/1.") and len(line.split()) > 1 else 0
 
 
-def expect(name, raw, allowed):
+def expect(name, raw, allowed, timeout=5.0):
     try:
-        code = request(raw)
+        code = request(raw, timeout)
     except OSError as e:
         return fail(f"{name}: {e}")
     ok = code in allowed
@@ -84,6 +85,10 @@ class Page(threading.Thread):
 
 page = Page()
 page.start()
+# A client that never finishes its request is answered 408 once the front gives up on it
+# (after 5 s: meanwhile, the other cases).
+slow = threading.Thread(target=expect, args=("half a request, then silence", b"GET / HTTP/1.1\r\nHost:", {408}, 10.0))
+slow.start()
 time.sleep(1.0)
 
 H = b"Host: 127.0.0.1\r\n"
@@ -114,27 +119,39 @@ for s in streams:
     s.close()
 time.sleep(0.5)
 
-# 200 connections at once, dropped: half without a byte, half after a partial request.
-t0 = time.monotonic()
-conns = []
-for i in range(200):
-    try:
-        c = socket.create_connection(("127.0.0.1", PORT), timeout=5)
-        if i % 2:
-            c.sendall(b"GET /api/st")
-        conns.append(c)
-    except OSError as e:
-        fail(f"connection {i} of 200: {e}")
-        break
-opened = time.monotonic() - t0
-for c in conns:
-    c.close()
-snap_t0 = time.monotonic()
-code = request(b"GET /api/state HTTP/1.1\r\n" + H + b"\r\n", timeout=10)
-snap = time.monotonic() - snap_t0
-print(f"200 connections opened in {opened:.2f} s and dropped; a snapshot then: {code} in {snap:.2f} s", flush=True)
-if code != 200 or snap > MAX_GAP_S:
-    fail(f"a snapshot after the 200 connections: {code} after {snap:.2f} s")
+
+def storm(hold):
+    """200 connections at once, half of them after half a request; with hold, a snapshot is
+    asked for while they are all still open (none may hold a worker), then they are dropped."""
+    t0 = time.monotonic()
+    conns = []
+    for i in range(200):
+        try:
+            c = socket.create_connection(("127.0.0.1", PORT), timeout=5)
+            if i % 2:
+                c.sendall(b"GET /api/st")
+            conns.append(c)
+        except OSError as e:
+            fail(f"connection {i} of 200: {e}")
+            break
+    opened = time.monotonic() - t0
+    if not hold:
+        for c in conns:
+            c.close()
+    snap_t0 = time.monotonic()
+    code = request(b"GET /api/state HTTP/1.1\r\n" + H + b"\r\n", timeout=10)
+    snap = time.monotonic() - snap_t0
+    for c in conns:
+        c.close()
+    what = "held open" if hold else "dropped"
+    print(f"200 connections opened in {opened:.2f} s, {what}; a snapshot meanwhile: {code} in {snap:.2f} s", flush=True)
+    if code != 200 or snap > MAX_GAP_S:
+        fail(f"a snapshot with 200 connections {what}: {code} after {snap:.2f} s")
+
+
+storm(hold=False)
+storm(hold=True)
+slow.join()
 
 time.sleep(1.5)
 expect("the page after it all", b"GET / HTTP/1.1\r\n" + H + b"\r\n", {200})
