@@ -15,8 +15,10 @@ HERE="$REPO/tests/monitor"
 NODE_MODULES="$REPO/deploy/monitor/node_modules"
 
 # 1800 steps: at 15 x real time 12 s, time for the page to see every member (each
-# re-announces every 1.25 s) and the steps move; at 20 x 9 s for the HTTP cases.
+# re-announces every 1.25 s) and the steps move; at 10 x 18 s for the HTTP cases (about 8 s
+# of them, after the first 100 steps, under a load of 14 on the 2 cores); 20 x otherwise.
 pace=20
+[ "$mode" = safety ] && pace=10
 [ "$mode" = browser_live ] && pace="${MONITOR_PACE:-15}"  # the README's screenshot: MONITOR_PACE=8 README_SHOT_STEP=1000
 scenario="$WORK/paced.yaml"
 edit_scenario "$SCENARIOS/flight_short.yaml" "$scenario" "pace: fast=>pace: $pace"
