@@ -14,6 +14,8 @@ window.monitor = { frames: 0, firstFrameAt: 0, lastFrameAt: 0, step: -1, status:
 let data = COLUMNS.map(() => []);  // the run's points, by column
 let outside = [];                  // [from_t, to_t] intervals outside the certificate
 let plots = null;
+let dirty = false, lastPlot = -1e9;  // points not drawn yet; when the plots were last drawn
+const PLOT_PERIOD_MS = 500;
 
 function fmt(v, digits = 3) { return v === null || v === undefined ? "-" : Number(v).toPrecision(digits); }
 function duration(s) {
@@ -204,7 +206,12 @@ function onFrame(frame) {
     $("now").textContent = "now: " + fmt(p[col.lat], 6) + "\u00b0, " + fmt(p[col.lon], 6) + "\u00b0, speed " + fmt(p[col.speed], 4) +
       " m/s, course " + fmt(p[col.course], 4) + "\u00b0; alpha " + fmt(p[col.alpha], 4) + "\u00b0";
   }
-  if (frame.points.length || frame.reset) {
+  // The figures change with every frame; the plots are redrawn at most every PLOT_PERIOD_MS
+  // (a headless chromium spent 28 % of a CPU redrawing them at 8 Hz, on the run's host).
+  if (frame.points.length || frame.reset) dirty = true;
+  if (dirty && performance.now() - lastPlot >= PLOT_PERIOD_MS) {
+    dirty = false;
+    lastPlot = performance.now();
     if (!plots) createPlots();
     const t = data[col.t];
     plots.angles.setData([t, data[col.alpha], data[col.beta], data[col.gamma], data[col.delta]]);
