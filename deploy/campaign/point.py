@@ -88,16 +88,30 @@ def verify(directory, record=None):
     return None
 
 
+def truth_column(directory, column):
+    """One column of the truth table: from run.h5 if there (two datasets, not the run's four
+    tables: the 3-hour voyage's load_run took 1.8 s), else gyro_results' reader of truth.csv."""
+    import numpy as np
+    h5 = os.path.join(directory, "run.h5")
+    if os.path.exists(h5):
+        import h5py
+        with h5py.File(h5, "r") as f:
+            x = f["truth"][column][()]
+        if x.dtype != np.float64 or not np.all(np.isfinite(x)):
+            raise ValueError(f"{h5}: /truth/{column} is not float64 or holds a value that is not finite")
+        return x
+    sys.path.insert(0, os.path.join(REPO, "deploy", "analysis"))
+    import gyro_results
+    return gyro_results.load_run(directory, source="csv")["truth"][column]
+
+
 def metrics(directory, summary, user_metrics):
     """The built-in metrics (summary.json's) and the campaign file's own over truth.csv."""
     values = {k: summary.get(k) for k in ("max_abs_alpha_deg", "final_alpha_deg", "t_1e_s", "t_1pct_settle_s")}
     if user_metrics:
-        sys.path.insert(0, os.path.join(REPO, "deploy", "analysis"))
-        import gyro_results
-        truth = gyro_results.load_run(directory)["truth"]
-        t = truth["t"]
+        t = truth_column(directory, "t")
         for m in user_metrics:
-            x = truth[m["column"]]
+            x = truth_column(directory, m["column"])
             if m["reduce"] == "final":
                 values[m["name"]] = float(x[-1])
                 continue
