@@ -234,6 +234,12 @@ int WebServer::start(const std::string& host, int port) {
   Server& s = *server_;
   s.new_task_queue = [] { return new httplib::ThreadPool(2); };  // they only hand sockets to the front
   s.set_payload_max_length(4096);  // nothing takes a body
+  // SO_REUSEADDR only: the library's default adds SO_REUSEPORT, with which a second monitor
+  // on the same port binds too and the kernel shares the connections between the two.
+  s.set_socket_options([](socket_t sock) {
+    int yes = 1;
+    setsockopt(sock, SOL_SOCKET, SO_REUSEADDR, &yes, sizeof yes);
+  });
 
   // Before any route: only GET and HEAD, no ".." and nothing outside printable ASCII in a
   // path (the routes below are fixed names, so no path reaches the disk anyway).

@@ -90,9 +90,15 @@ case "$mode" in
     ;;
   safety)
     start_monitor --domain "$DOMAIN" --run-id "$run_id"
+    port="$(sed 's|.*:\([0-9]*\)/$|\1|' <<< "$URL")"
+    # A second monitor on the same port is refused (it must not share the connections).
+    code=0
+    "$LAUNCH/monitor.sh" --run "$WORK/local" --listen "127.0.0.1:$port" > "$WORK/second.out" 2>&1 || code=$?
+    [ "$code" -eq 1 ] && grep -q "cannot listen on 127.0.0.1:$port" "$WORK/second.out" ||
+      fail "a second monitor on port $port: exit $code: $(cat "$WORK/second.out")"
     start_run "$out" "$scenario" "$run_id"
     wait_rows "$out/truth.csv" 100 60
-    python3 "$HERE/http_abuse.py" "$(sed 's|.*:\([0-9]*\)/$|\1|' <<< "$URL")" || fail "bad HTTP was not answered as it should (above)"
+    python3 "$HERE/http_abuse.py" "$port" || fail "bad HTTP was not answered as it should (above)"
     exited "$MON" && fail "gyro-monitor died: $(cat "$WORK/monitor.err")"
     exited "${PID[logger]}" && fail "the run ended before the HTTP cases did: not mid-run"
     run_ends
