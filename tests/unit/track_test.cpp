@@ -175,6 +175,10 @@ TEST_F(TrackFiles, BadValuesAndGapsAreErrorsNamingTheLine) {
                {"cog.nmea:4", "field 8 (course over ground)", "empty only at speed 0"});
   expect_error(write("ns.nmea", with(3, sentence("GPRMC,100001.00,A,4300.0000,X,00500.0000,E,12.0,45.0,160326,,,A"))),
                {"ns.nmea:4", "field 4 (N/S)", "one of N S"});
+  expect_error(write("nan.nmea", with(3, sentence("GPRMC,100001.00,A,4300.0000,N,00500.0000,E,nan,45.0,160326,,,A"))),
+               {"nan.nmea:4", "field 7 (speed over ground, knots)", "'nan'", "[0, 10000] knots"});
+  expect_error(write("inf.nmea", with(3, sentence("GPRMC,100001.00,A,inf,N,00500.0000,E,12.0,45.0,160326,,,A"))),
+               {"inf.nmea:4", "field 3 (latitude)", "'inf'"});
   expect_error(write("vhw.nmea", with(4, sentence("VWVHW,45.0,T,43.0,M,-3,N,,K"))),
                {"vhw.nmea:5", "$VWVHW field 5 (speed through water, knots)", "'-3'"});
   // A gap of 13 s (the fixes of 5..16 s lost) against the default limit of 10 s; allowed at 15 s.
@@ -266,4 +270,9 @@ TEST_F(TrackFiles, ScenarioPlaysTheTrack) {
   expect("vehicle: {nmea: v.nmea, start: {lat_deg: 1}}\ncosim: {dt: 0.25, duration: auto}\n", {"vehicle.nmea", "excludes"});
   expect("vehicle: {nmea: v.nmea, max_gap: 0}\ncosim: {dt: 0.25, duration: auto}\n", {"vehicle.max_gap", "(0, 3600]"});
   expect("vehicle: {nmea: nothere.nmea}\ncosim: {dt: 0.25, duration: auto}\n", {"n.yaml:4", "vehicle.nmea", "nothere.nmea: cannot open"});
+  // Two fixes either side of the pole's neighbourhood whose velocities carry the Hermite path past 90 deg.
+  write("pole.nmea", {sentence("GPRMC,100000.00,A,8959.9000,N,00000.0000,E,5000.0,0.0,160326,,,A"),
+                      sentence("GPRMC,100001.00,A,8959.9000,N,00000.0000,E,5000.0,180.0,160326,,,A")});
+  expect("vehicle: {nmea: pole.nmea}\ncosim: {dt: 0.1, duration: auto}\n",
+         {"vehicle.nmea", "the track interpolated at t = ", "reaches latitude 90", "(allowed |lat| < 90 deg)"});
 }

@@ -260,6 +260,17 @@ void check_vehicle_against_cosim(const MapReader& vehicle, const MapReader& cosi
       vehicle.fail(s.vehicle.track->format, "the track lasts " + fmt(length) + " s but cosim.duration is " +
                                                 fmt(s.cosim.duration) + " s (allowed: at most the track's length, or auto)");
     }
+    // Near the pole the interpolation between two fixes could overshoot it: every step checked.
+    bool polar = false;
+    for (const auto& f : s.vehicle.track->fixes) polar = polar || std::fabs(f.lat) > 85.0 * kDeg;
+    for (std::int64_t k = 0; polar && k <= s.cosim.steps; ++k) {
+      const double t = model::step_time_s(k, s.cosim.dt_ns);
+      const double lat = tracks::sample_track(*s.vehicle.track, t, s.earth).lat;
+      if (!(std::fabs(lat) < 90.0 * kDeg)) {
+        vehicle.fail(s.vehicle.track->format, "the track interpolated at t = " + fmt(t) + " s reaches latitude " +
+                                                  fmt(lat / kDeg) + " deg (allowed |lat| < 90 deg)");
+      }
+    }
     return;
   }
   if (s.cosim.steps == kAutoSteps) {
