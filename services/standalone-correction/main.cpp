@@ -192,6 +192,9 @@ class Computer {
     std::snprintf(partition, sizeof partition, "gyrocosim.run.%016llx", static_cast<unsigned long long>(run_id));
     fdds::PublisherQos pub_qos = fdds::PUBLISHER_QOS_DEFAULT;
     pub_qos.partition().push_back(partition);
+    // Its writers also in its role's identity partition: with DDS Security the others take a
+    // correction Status only from a writer there (only the correction's identity may publish in it).
+    pub_qos.partition().push_back("gyrocosim.from.correction");
     fdds::SubscriberQos sub_qos = fdds::SUBSCRIBER_QOS_DEFAULT;
     sub_qos.partition().push_back(partition);
     pub_ = created(participant_->create_publisher(pub_qos), "the publisher");

@@ -30,3 +30,10 @@ gtest_discover_tests(fastdds_session_key_test DISCOVERY_TIMEOUT 60 PROPERTIES LA
 # Issue 19 (domains 191-199): a valid identity speaking for another role.
 gyrocosim_security_test(impersonation 191)
 gyrocosim_security_test(startup_retry 192)
+# Text from the wire, escaped in every log (no security: label integration, ASan too).
+add_test(NAME integration.hostile_strings
+         COMMAND bash ${CMAKE_SOURCE_DIR}/tests/integration/hostile_strings.sh ${CMAKE_BINARY_DIR}/bin 195
+                 ${CMAKE_BINARY_DIR}/tests/integration/hostile_strings)
+set_tests_properties(integration.hostile_strings PROPERTIES LABELS "integration;security" TIMEOUT 240)
+# A short loop of secure start-ups (STARTUPS=50 on demand: README "Security").
+gyrocosim_security_test(startup_loop 193)
