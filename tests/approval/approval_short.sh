@@ -28,6 +28,9 @@ for law in ("roitenberg1965", "speed_uncorrected"):
     by = {r["test"]: r for r in rep["tests"]}
     for r in rep["tests"]:
         assert ("| pass |" if r["pass"] else "**FAIL**") in md
+    # TP 3668 6.2.3: readings every 30 min from switch-on; from 10 deg this gyrosphere is within
+    # 0.7 deg by the second reading (30 min), so the first trio in the band is 30, 60, 90 min: 1.5 h.
+    assert by["settling time"]["measured"] == 1.5, by["settling time"]
     if law == "roitenberg1965":
         assert rep["failed"] == 0, [r for r in rep["tests"] if not r["pass"]]
         assert by["residual steady-state error (ship)"]["measured"] < 1e-6, by
