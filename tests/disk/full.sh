@@ -75,10 +75,12 @@ case "$mode" in
 sim)
   declare -A seen
   first_rows="" last_fail=""
-  # Page by page at the start; then every 2 pages from what a run leaves used until one
+  # The moments (free pages: what fails, measured): 0 and 4 the summary's reservation (5
+  # pages), 5 truth.csv's header, 8 vehicle.csv's, 9 and 12 run.h5's creation, 16-88 the
+  # first rows; then mid-run; then every 3 pages from what a run leaves used until one
   # completes (at its peak a run takes a few pages more: the summary's unused reservation,
   # HDF5's own).
-  for pages in $(seq 0 12) $(seq 40 48 $((need - 8))) $(seq $need 2 $((need + 40))); do
+  for pages in 0 4 5 8 9 12 16 88 $(seq 136 48 $((need - 8))) $(seq $need 3 $((need + 45))); do
     [ -n "${seen[completed]:-}" ] && break
     result=$(sim_at "$pages") || exit 1
     echo "$pages pages free: $result ($(head -1 "$WORK/sim.err"))"

@@ -88,7 +88,8 @@ TEST(Csv, FlushedRowsAreOnDiskBeforeClose) {
 
 // A write that fails part-way (here: RLIMIT_FSIZE, a short write then EFBIG, as ENOSPC does
 // on a full disk) leaves every table at the same last complete row, and says which file.
-TEST(Csv, AFailedWriteLeavesEveryTableAtTheSameCompleteStep) {
+// background: gyro-sim's writer thread (the error comes from a later flush or from close).
+void fill_until_the_limit(bool background) {
   const fs::path dir = temp_dir();
   const auto old_handler = std::signal(SIGXFSZ, SIG_IGN);
   rlimit old_limit{};
@@ -98,7 +99,7 @@ TEST(Csv, AFailedWriteLeavesEveryTableAtTheSameCompleteStep) {
   {
     gyrocosim::config::Scenario csv_only;
     csv_only.output.hdf5 = false;  // run.h5 has tests of its own (tests/disk)
-    gyrocosim::output::RunTables tables(dir.string(), csv_only, 7);
+    gyrocosim::output::RunTables tables(dir.string(), csv_only, 7, background);
     rlimit limit = old_limit;
     limit.rlim_cur = 10000;  // vehicle.csv's rows are the longest: it reaches the limit first
     ASSERT_EQ(setrlimit(RLIMIT_FSIZE, &limit), 0);
@@ -114,9 +115,10 @@ TEST(Csv, AFailedWriteLeavesEveryTableAtTheSameCompleteStep) {
       error = e.what();
     }
     ASSERT_EQ(setrlimit(RLIMIT_FSIZE, &old_limit), 0);
-    std::string status = "failed", why = error;
+    std::string status = error.empty() ? "completed" : "failed", why = error;
     tables.close(status, why);
     EXPECT_EQ(status, "failed");
+    if (error.empty()) error = why;  // the writer thread's last flush failed: close() says so
     last_step = tables.last_step();
   }
   std::signal(SIGXFSZ, old_handler);
@@ -133,6 +135,9 @@ TEST(Csv, AFailedWriteLeavesEveryTableAtTheSameCompleteStep) {
   }
   fs::remove_all(dir);
 }
+
+TEST(Csv, AFailedWriteLeavesEveryTableAtTheSameCompleteStep) { fill_until_the_limit(false); }
+TEST(Csv, AFailedBackgroundWriteLeavesEveryTableAtTheSameCompleteStep) { fill_until_the_limit(true); }
 
 // summary.json's space is reserved when the run starts: written in place at the end,
 // renamed over summary.json, nothing else left.

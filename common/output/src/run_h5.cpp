@@ -217,6 +217,9 @@ void RunH5::discard_pending() {
 
 void RunH5::flush() {
   if (file_ < 0) return;  // closed: nothing buffered (the logger's idle hook may still call it)
+  // HDF5's error stack is per thread (Debian's build is thread-safe): quiet on the writer
+  // thread too (RunTables' background), as the constructor made the first one.
+  H5Eset_auto2(H5E_DEFAULT, nullptr, nullptr);
   bool pending = false;
   for (const Table& table : tables_) pending = pending || !table.steps.empty();
   if (!pending) return;  // the logger's idle hook calls this whenever it waits

@@ -27,9 +27,11 @@ const std::vector<TableSpec>& tables() {
 }
 }  // namespace
 
-RunTables::RunTables(const std::string& dir, const config::Scenario& scenario, std::int64_t flush_rows)
-    : flush_rows_(flush_rows), last_flush_ns_(now_ns()), certificate_tracker_(scenario),
+RunTables::RunTables(const std::string& dir, const config::Scenario& scenario, std::int64_t flush_rows,
+                     bool background)
+    : flush_rows_(flush_rows), background_(background), last_flush_ns_(now_ns()), certificate_tracker_(scenario),
       alpha_on_disk_(alpha_.stats()), certificate_(certificate_tracker_.certificate()) {
+  for (std::size_t i = 0; i < tables().size(); ++i) columns_[i] = tables()[i].columns.size() - 1;
   if (scenario.output.csv) {
     for (std::size_t i = 0; i < tables().size(); ++i) {
       std::vector<std::string> header;
@@ -41,13 +43,16 @@ RunTables::RunTables(const std::string& dir, const config::Scenario& scenario, s
 }
 
 RunTables::~RunTables() {
-  if (h5_) h5_->discard_pending();  // nor does run.h5's destructor write what the CSVs do not hold
+  if (writer_.joinable()) writer_.join();
 }
 
 void RunTables::row(std::size_t table, std::int64_t step, double t, std::initializer_list<double> values) {
   if (failed_ || closed_) throw std::logic_error("RunTables: a row after the tables were closed or failed");
-  if (csv_[table]) csv_[table]->write_row(step, t, values.begin(), values.size());
-  if (h5_) h5_->append(table, step, t, values.begin(), values.size());
+  if (values.size() != columns_[table] - 1) throw std::logic_error("RunTables: wrong number of columns");
+  Rows& rows = filling_.rows[table];
+  rows.steps.push_back(step);
+  rows.values.push_back(t);
+  rows.values.insert(rows.values.end(), values.begin(), values.end());
   if (++rows_in_step_ < static_cast<int>(kTableCount)) return;
   // The step is complete in every table.
   rows_in_step_ = 0;
@@ -76,42 +81,82 @@ void RunTables::vehicle(std::int64_t step, double t, const model::VehicleState& 
 void RunTables::flush() {
   // Only whole steps (the logger's idle hook runs between steps) and nothing after a failure.
   if (failed_ || closed_ || rows_in_step_ != 0 || pending_steps_ == 0) return;
-  std::size_t flushed = 0;
-  try {
-    for (; flushed < csv_.size(); ++flushed) {
-      if (csv_[flushed]) csv_[flushed]->flush();
-    }
-  } catch (const WriteError&) {
-    fail(flushed);
-    throw;
+  finish_batch();  // the previous flush: committed, or its error thrown
+  filling_.last_step = written_step_;
+  filling_.alpha = alpha_.stats();
+  filling_.certificate = certificate_tracker_.certificate();
+  std::swap(filling_, writing_);  // filling_ gets the written batch's emptied vectors back
+  writing_in_flight_ = true;
+  pending_steps_ = 0;
+  last_flush_ns_ = now_ns();
+  if (background_) {
+    writer_ = std::thread([this] { write(writing_); });
+  } else {
+    write(writing_);
+    finish_batch();
   }
-  const bool any_csv = csv_[0].has_value();
-  if (any_csv) commit();
-  try {
-    if (h5_) h5_->flush();
-  } catch (const WriteError& e) {
-    // The CSVs hold this flush's rows: they stay; run.h5 goes (RunH5::abandon).
-    failed_ = true;
-    h5_->abandon();
-    h5_.reset();
-    throw WriteError(e.what() + std::string(" (run.h5 removed)"));
-  }
-  if (!any_csv) commit();
 }
 
-void RunTables::commit() {
-  pending_steps_ = 0;
-  last_step_ = written_step_;
-  last_flush_ns_ = now_ns();
-  alpha_on_disk_ = alpha_.stats();
-  certificate_ = certificate_tracker_.certificate();
+void RunTables::write(Batch& batch) noexcept {
+  try {
+    for (std::size_t i = 0; i < kTableCount; ++i) {
+      const Rows& rows = batch.rows[i];
+      const std::size_t columns = columns_[i];
+      for (std::size_t r = 0; r < rows.steps.size(); ++r) {
+        const double* v = rows.values.data() + r * columns;
+        if (csv_[i]) csv_[i]->write_row(rows.steps[r], v[0], v + 1, columns - 1);
+        if (h5_) h5_->append(i, rows.steps[r], v[0], v + 1, columns - 1);
+      }
+    }
+    std::size_t flushed = 0;
+    try {
+      for (; flushed < csv_.size(); ++flushed) {
+        if (csv_[flushed]) csv_[flushed]->flush();
+      }
+    } catch (const WriteError& e) {
+      throw WriteError(e.what() + fail(flushed));
+    }
+    batch.csv_written = csv_[0].has_value();
+    try {
+      if (h5_) h5_->flush();
+    } catch (const WriteError& e) {
+      // The CSVs hold this flush's rows: they stay; run.h5 goes (RunH5::abandon).
+      h5_->abandon();
+      h5_.reset();
+      throw WriteError(e.what() + std::string(" (run.h5 removed)"));
+    }
+    batch.csv_written = true;
+  } catch (...) {
+    batch.error = std::current_exception();
+  }
+  for (Rows& rows : batch.rows) {
+    rows.steps.clear();
+    rows.values.clear();
+  }
+}
+
+void RunTables::finish_batch() {
+  if (writer_.joinable()) writer_.join();
+  if (!writing_in_flight_) return;
+  writing_in_flight_ = false;
+  if (writing_.csv_written) {
+    last_step_ = writing_.last_step;
+    alpha_on_disk_ = writing_.alpha;
+    certificate_ = writing_.certificate;
+  }
+  writing_.csv_written = false;
+  if (writing_.error) {
+    failed_ = true;
+    std::exception_ptr error = writing_.error;
+    writing_.error = nullptr;
+    std::rethrow_exception(error);
+  }
 }
 
 // A CSV's write of this flush failed (the CSV `failed_csv`): the CSVs before it are brought
 // back to the step they all held; the one that failed is there already (CsvWriter::flush),
-// the others have not been written, nor has run.h5.
-void RunTables::fail(std::size_t failed_csv) {
-  failed_ = true;
+// the others have not been written, nor has run.h5. Returns what went wrong doing so.
+std::string RunTables::fail(std::size_t failed_csv) {
   std::string also;
   for (std::size_t i = 0; i < csv_.size(); ++i) {
     if (!csv_[i]) continue;
@@ -122,28 +167,30 @@ void RunTables::fail(std::size_t failed_csv) {
         csv_[i]->discard_pending();
       }
     } catch (const WriteError& e) {
-      also += std::string("; ") + e.what();
+      also += std::string("; the tables could not be brought back to one step: ") + e.what();
     }
   }
   if (h5_) h5_->discard_pending();
-  if (!also.empty()) throw WriteError("the tables could not be brought back to one step" + also);
+  return also;
 }
 
 void RunTables::close(std::string& status, std::string& error) {
   if (closed_) return;
   const bool completed = status == "completed";
   try {
+    finish_batch();
     if (!failed_) {
       if (rows_in_step_ != 0) {
         if (completed) throw std::logic_error("RunTables: a completed run closed in the middle of a step");
-        for (auto& csv : csv_) {  // not expected (every caller writes a step's rows at once): keep whole steps only
-          if (csv) csv->discard_pending();
+        for (Rows& rows : filling_.rows) {  // not expected (every caller writes a step's rows at once): whole steps only
+          rows.steps.clear();
+          rows.values.clear();
         }
-        if (h5_) h5_->discard_pending();
         rows_in_step_ = 0;
         pending_steps_ = 0;
       }
       flush();  // a run that failed otherwise keeps every step it computed
+      finish_batch();
       for (auto& csv : csv_) {
         if (!csv) continue;
         try {

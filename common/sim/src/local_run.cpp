@@ -16,7 +16,9 @@ namespace gyrocosim::sim {
 namespace {
 // gyro-sim hands its tables to the kernel every 1024 steps (one run.h5 chunk) or 100 ms:
 // a crash loses at most the last 0.1 s, as the logger's; fewer, larger writes and HDF5
-// flushes (the logger flushes every 64 steps to report its progress).
+// flushes (the logger flushes every 64 steps to report its progress). Written on a thread
+// of their own (RunTables' background): the formatting, the writes and run.h5's
+// compression overlap the next steps' physics.
 constexpr std::int64_t kFlushRows = 1024;
 }  // namespace
 
@@ -37,7 +39,7 @@ output::RunSummary run_local(const config::Scenario& scenario, const std::string
   const std::int64_t dt_ns = scenario.cosim.dt_ns;
 
   try {
-    tables.emplace(out_dir, scenario, kFlushRows);
+    tables.emplace(out_dir, scenario, kFlushRows, /*background=*/true);
     for (std::int64_t k = 0; k <= n; ++k) {
       const double t = model::step_time_s(k, dt_ns);
       const model::VehicleState veh = vehicle.at(k);

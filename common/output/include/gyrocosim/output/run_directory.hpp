@@ -2,11 +2,13 @@
 // The run directory contract: truth.csv, measurements.csv, torques.csv, vehicle.csv,
 // run.h5, summary.json and plots. Other tools and the tests read it.
 #include <array>
+#include <exception>
 #include <cstdint>
 #include <map>
 #include <memory>
 #include <optional>
 #include <string>
+#include <thread>
 #include <vector>
 
 #include "gyrocosim/config/scenario.hpp"
@@ -48,11 +50,20 @@ class AlphaTracker {
 // brings every CSV back to the last step all of them held (the step of the last flush that
 // succeeded everywhere; truncating the one that failed to its last complete row); one of
 // run.h5 leaves the CSVs at this flush's step and deletes run.h5 (RunH5::abandon). Then the
-// rows not yet written are dropped, nothing more is written, and the error is rethrown. alpha() and certificate() describe the CSVs' steps on disk.
+// rows not yet written are dropped, nothing more is written, and the error is rethrown.
+// alpha() and certificate() describe the CSVs' steps on disk.
+// Rows are kept as numbers until a flush formats and writes them. With `background`
+// (gyro-sim), a flush hands them to a writer thread and returns: the numbers' formatting,
+// the writes and run.h5's compression overlap the next steps' computation; a failure of
+// that flush is thrown by the next flush() or by close(). Without it (the logger, whose
+// progress reports say "on disk"), flush() returns once the rows are written.
 class RunTables {
  public:
-  RunTables(const std::string& dir, const config::Scenario& scenario, std::int64_t flush_rows = 64);
+  RunTables(const std::string& dir, const config::Scenario& scenario, std::int64_t flush_rows = 64,
+            bool background = false);
   ~RunTables();  // drops the rows not yet flushed: the tables stay at last_step()
+  RunTables(const RunTables&) = delete;
+  RunTables& operator=(const RunTables&) = delete;
   void truth(std::int64_t step, double t, const model::GyroAngles& x);
   void measurement(std::int64_t step, double t, const model::Measurement& m);
   void torques(std::int64_t step, double t, const model::Torques& m);
@@ -73,12 +84,32 @@ class RunTables {
   const stability::Certificate& certificate() const { return certificate_; }
 
  private:
+  // One table's rows not yet written: steps, and t and the values row after row.
+  struct Rows {
+    std::vector<std::int64_t> steps;
+    std::vector<double> values;
+  };
+  // What one flush writes, and what it says once written.
+  struct Batch {
+    std::array<Rows, 4> rows;
+    std::int64_t last_step = -1;
+    AlphaStats alpha;
+    stability::Certificate certificate;
+    bool csv_written = false;  // the CSVs took it (so last_step and the rest hold)
+    std::exception_ptr error;  // the flush's WriteError
+  };
   void row(std::size_t table, std::int64_t step, double t, std::initializer_list<double> values);
-  void fail(std::size_t failed_csv);
-  void commit();
+  void write(Batch& batch) noexcept;  // on the writer thread or inline
+  void finish_batch();                // waits for the writer; commits or rethrows
+  std::string fail(std::size_t failed_csv);
   std::array<std::optional<CsvWriter>, 4> csv_;  // in the order of run_tables.cpp's kTables
+  std::array<std::size_t, 4> columns_{};         // values per row (t included)
   std::unique_ptr<RunH5> h5_;
   std::int64_t flush_rows_;
+  bool background_;
+  Batch filling_, writing_;
+  bool writing_in_flight_ = false;  // writing_ holds a flush not yet finished
+  std::thread writer_;
   int rows_in_step_ = 0;             // rows of the step being written
   std::int64_t pending_steps_ = 0;   // complete steps not yet flushed
   std::int64_t written_step_ = -1;   // the last complete step given
