@@ -7,28 +7,29 @@
 #   own runs - gyro-sim's or deploy/run.sh's wall time, from point.json - per point: validation,
 #   point.py's start and record, metrics, aggregation, plots), and its ratio to the median
 #   distributed point (the issue's bound: under 10 %).
-#   deploy/bench/campaign.sh [--quick] [--domain N] [--out DIR]
+#   deploy/bench/campaign.sh [--quick] [--mode local|distributed] [--domain N] [--out DIR]
 # --quick: 4 points of 300 s (3000 steps), about a minute. Default DIR build/bench/campaign.
 # The programs: GYROCOSIM_BIN_DIR or build/bin (build first).
 set -euo pipefail
 here="$(cd "$(dirname "${BASH_SOURCE[0]}")" && pwd)"
 repo="$(cd "$here/../.." && pwd)"
-quick=0 domain=0 out="$repo/build/bench/campaign"
+quick=0 domain=0 modes="local distributed" out="$repo/build/bench/campaign"
 while [ $# -gt 0 ]; do
   case "$1" in
     --quick) quick=1; shift ;;
     --domain) domain="$2"; shift 2 ;;
+    --mode) modes="$2"; shift 2 ;;
     --out) out="$2"; shift 2 ;;
-    *) echo "usage: deploy/bench/campaign.sh [--quick] [--domain N] [--out DIR]" >&2; exit 1 ;;
+    *) echo "usage: deploy/bench/campaign.sh [--quick] [--mode local|distributed] [--domain N] [--out DIR]" >&2; exit 1 ;;
   esac
 done
 export GYROCOSIM_BIN_DIR="${GYROCOSIM_BIN_DIR:-$repo/build/bin}"
 [ -x "$GYROCOSIM_BIN_DIR/gyro-sim" ] || { echo "bench/campaign.sh: $GYROCOSIM_BIN_DIR/gyro-sim not found: build first" >&2; exit 1; }
 rm -rf "$out"
 mkdir -p "$out"
-exec /usr/bin/python3 - "$repo" "$out" "$quick" "$domain" <<'PY'
+exec /usr/bin/python3 - "$repo" "$out" "$quick" "$domain" $modes <<'PY'
 import json, os, re, statistics, subprocess, sys, time
-repo, out, quick, domain = sys.argv[1], sys.argv[2], sys.argv[3] == "1", int(sys.argv[4])
+repo, out, quick, domain, modes = sys.argv[1], sys.argv[2], sys.argv[3] == "1", int(sys.argv[4]), sys.argv[5:]
 source = os.path.join(repo, "deploy", "campaigns", "speed-log-bias.yaml")
 text = open(source).read().replace("scenario: ship-voyage-3h.yaml",
                                    f"scenario: {os.path.join(repo, 'deploy', 'campaigns', 'ship-voyage-3h.yaml')}")
@@ -42,7 +43,7 @@ if quick:   # the same campaign, 4 points of 300 s (one leg)
     text = re.sub(r"from: [0-9]+", "from: 100", text)
 results = {"campaign": "speed-log-bias" + (" (quick: 4 points of 300 s)" if quick else ""), "cores": os.cpu_count()}
 overhead, point_walls = {}, {}
-for mode in ("local", "distributed"):
+for mode in modes:
     for c in (1, 2):
         f = os.path.join(out, f"{mode}.yaml")
         open(f, "w").write(text.replace("mode: distributed", f"mode: {mode}"))
@@ -66,7 +67,8 @@ for mode in ("local", "distributed"):
             point_walls[mode] = statistics.median(x["wall_s"] for x in recs)
         results["points"], results["steps"] = n, steps
 results["runner_overhead_per_point_s"] = {m: round(v, 3) for m, v in overhead.items()}
-results["runner_overhead_ratio_distributed"] = round(max(overhead.values()) / point_walls["distributed"], 4)
+if "distributed" in point_walls:
+    results["runner_overhead_ratio_distributed"] = round(max(overhead.values()) / point_walls["distributed"], 4)
 results["load_average"] = os.getloadavg()[0]
 print(json.dumps(results, indent=1))
 PY
