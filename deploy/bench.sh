@@ -14,13 +14,18 @@
 #  4. gyro-sim on the same scenario and on deploy/scenarios/default.yaml (median of
 #     several runs), and on 10^4, 10^5, 10^6 steps (time and peak RSS: linear, flat);
 #  5. the distributed co-simulation on 10^4, 10^5, 10^6 steps (wall time and each
-#     service's peak RSS: linear, flat), and on 20,000 steps with the `local` profile and
-#     with the `secure` one (deploy/security/make-certs.sh material): what security costs;
+#     service's peak RSS: linear, flat), and what security costs: deploy/bench/security.sh
+#     (the step p50 plain and with each governance variant, alternated, 3 x 20,000 steps;
+#     --quick: plain and the chosen one, 2,000 steps);
 #     then the plant's step p50 with one gyro-tap attached against none, in alternated
 #     pairs of runs (30,000 steps; --quick 3,000): what an observer costs the loop;
 #     and the same for run.h5: CSV only against CSV + run.h5 (the logger's rows per
 #     CPU-second and the file's size too).
 #     Every run's files are compared with gyro-sim's.
+#  6. (not with --quick; GYROCOSIM_BENCH_EXTRA=0 skips it) the other deploy/bench/<name>.sh
+#     that exist (campaign throughput --quick, monitor overhead): their JSON in bench.json's
+#     "extra", by name.
+# The timed run's step histogram goes beside FILE as step-histogram.png.
 # Prints a table and writes FILE (default build/bench/bench.json; the work files go
 # beside it, in bench-work/). --quick: 10,000 steps, 2,000 round trips, short kernel
 # runs, 10^3..10^5 steps scaling (10^3, 10^4 distributed), 2,000 secure steps, for CI
@@ -273,17 +278,6 @@ cosim_run() {
   # Generous: start-up plus 5 ms per step (this machine does about 0.3 ms).
   if ! wait_all $((120 + ${cosim_steps:-$steps} / 200)) "${entries[@]}"; then
     stop_pids
-    # Fast DDS 2.9.1's secure discovery now and then leaves services unmatched or undiscovered
-    # past the peer timeout (tests/security/lib.sh, secure_start): with cosim_startup_retry
-    # set, that one failure sets cosim_retry_wanted for the caller to start the run once more.
-    # (deploy/security/startup-failure.ere: the services' messages for it).
-    if [ -n "${cosim_startup_retry:-}" ] && grep -qEf "$here/security/startup-failure.ere" "$dir"/logs/*.log; then
-      echo "bench.sh: NOTE: the services of the $tag run did not all discover and match each other within the peer timeout" \
-           "(Fast DDS 2.9.1 secure discovery); starting it once more" >&2
-      pids=()
-      cosim_retry_wanted=1
-      return 0
-    fi
     for s in "${GYROCOSIM_ROLES[@]}"; do
       echo "--- $s:" >&2
       tail -n 5 "$dir/logs/$s.log" | tr '\r' '\n' | grep -v '^t = ' >&2 || true
@@ -293,7 +287,7 @@ cosim_run() {
   pids=()
 }
 
-cosim_env=() cosim_retry_wanted=""
+cosim_env=()
 echo "bench.sh: [3/5] distributed co-simulation, $steps steps (domain $cosim_domain)"
 cosim_run cosim "$work/cosim/step-times.txt"
 cp "$work/cosim/run/summary.json" "$work/cosim.summary.json"
@@ -376,11 +370,6 @@ other_cosim() {
   cosim_scenario="$work/$tag.yaml" cosim_steps="$n" cosim_env=("$@")
   python3 "$report" scenario "$base_scenario" "$n" "$cosim_scenario"
   cosim_run "$tag" ""
-  if [ -n "$cosim_retry_wanted" ]; then
-    cosim_retry_wanted=""
-    rm -rf "${work:?}/$tag"
-    cosim_startup_retry="" cosim_run "$tag" ""
-  fi
   "$bin/gyro-sim" "$cosim_scenario" --out "$work/$tag.local" > "$work/$tag.local.log" 2>&1 ||
     die "gyro-sim failed on $cosim_scenario"
   for f in truth measurements torques vehicle; do
@@ -391,12 +380,14 @@ other_cosim() {
   rm -rf "$work/$tag/run"/*.csv "$work/$tag.local"
   cosim_scenario="" cosim_steps="" cosim_env=()
 }
-echo "bench.sh: [5/5] distributed scaling ${cosim_scaling[*]} steps; $secure_steps steps plain and secure"
+echo "bench.sh: [5/5] distributed scaling ${cosim_scaling[*]} steps; what security costs ($secure_steps steps)"
 for n in "${cosim_scaling[@]}"; do other_cosim "cosim-scaling.$n" "$n"; done
-"$here/security/make-certs.sh" "$work/certs" > "$work/certs.log" 2>&1 || { cat "$work/certs.log" >&2; die "make-certs.sh failed"; }
-other_cosim cosim-plain "$secure_steps"
-cosim_startup_retry=1 other_cosim cosim-secure "$secure_steps" GYROCOSIM_PROFILE=secure GYROCOSIM_SECURITY_DIR="$work/certs"
-rm -rf "$work/certs"
+security_args=(--steps "$secure_steps" --domain "$cosim_domain" --work "$work/security")
+[ "$quick" = 1 ] && security_args+=(--reps 1 --variants plain,chosen)
+"$here/bench/security.sh" "${security_args[@]}" > "$work/security.json" 2> "$work/security.log" ||
+  { tail -n 20 "$work/security.log" >&2; die "deploy/bench/security.sh failed"; }
+sed 's/^bench\/security.sh: /  /' "$work/security.log"
+rm -rf "$work/security"
 
 # tap_cosim TAG TAP: a run of $tap_steps steps timed by its plant; with TAP=1 a gyro-tap
 # (deploy/launch/tap.sh, under gyro-bench-rusage) watches it from before the start to the
@@ -471,8 +462,39 @@ for i in $(seq 1 "$h5_pairs"); do
 done
 rm -rf "$work/h5-bench.local"
 
+# 6. The other helpers' benchmarks (each prints one JSON object), in the full bench only.
+extra=()
+if [ "$quick" = 0 ] && [ "${GYROCOSIM_BENCH_EXTRA:-1}" != 0 ]; then
+  for f in "$here"/bench/*.sh; do
+    name="$(basename "$f" .sh)"
+    case "$name" in
+      security) continue ;;   # part 5
+      campaign) args=(--quick --domain "$cosim_domain" --out "$work/campaign") ;;
+      monitor) args=(--domain "$cosim_domain" --work "$work/monitor") ;;
+      *) args=() ;;
+    esac
+    echo "bench.sh:       deploy/bench/$name.sh ${args[*]}"
+    if bash "$f" "${args[@]}" > "$work/extra-$name.json" 2> "$work/extra-$name.log" &&
+       python3 -c "import json,sys; json.load(open(sys.argv[1]))" "$work/extra-$name.json" 2> /dev/null; then
+      extra+=("$name")
+    else
+      echo "bench.sh: WARNING: deploy/bench/$name.sh failed (not in bench.json): $(tail -n 2 "$work/extra-$name.log")" >&2
+    fi
+  done
+fi
+
 cut -d' ' -f1-3 /proc/loadavg > "$work/loadavg-end.txt"
 python3 "$report" assemble "$work" "$out"
+if [ -s "$work/cosim.steps.json" ]; then
+  python3 "$report" histogram "$work/cosim.steps.json" "$(dirname "$out")/step-histogram.png"
+fi
+python3 - "$work" "$out" "${extra[@]}" <<'PY' || die "could not add the other benchmarks to $out"
+import json, os, sys
+work, out, names = sys.argv[1], sys.argv[2], sys.argv[3:]
+data = json.load(open(out))
+data["extra"] = {n: json.load(open(os.path.join(work, f"extra-{n}.json"))) for n in names}
+json.dump(data, open(out, "w"), indent=2)
+PY
 # bench.json's HDF5 keys (the medians over the pairs; each pair kept in h5_pairs).
 python3 - "$work" "$out" "$h5_steps" <<'PY' || die "could not add the HDF5 figures to $out"
 import glob, json, os, statistics, sys

@@ -6,7 +6,11 @@
   bench_report.py step-times FILE METHOD OUT.json
       Per-step durations from step start times: FILE has one time per line, in nanoseconds
       (the plant's GYROCOSIM_STEP_TIMES file) or "perf script" lines ending in "<sec>.<frac>:"
-      (a uprobe on the plant's CVode call, once per step); writes p50/p99/mean in us.
+      (a uprobe on the plant's CVode call, once per step); writes p50/p90/p99/p99.9/max/mean
+      in us, the share of steps above 4 x the median and of the time they took, a histogram.
+  bench_report.py histogram STEPS.json OUT.png
+      That histogram as a PNG (log-spaced bins of 10 per decade from 10 us, log counts;
+      green: p50, red: p99; ticks at each decade).
   bench_report.py assemble WORK_DIR OUT.json
       Reads the pieces bench.sh left in WORK_DIR, writes bench.json and prints the table.
 """
@@ -86,6 +90,14 @@ def step_times(path, method, out):
     if len(times) < 3:
         fail(f"{path}: fewer than 3 step times ({len(times)})")
     durations = sorted((b - a) / 1e3 for a, b in zip(times, times[1:]))
+    median = percentile(durations, 0.50)
+    slow = [d for d in durations if d > 4 * median]
+    # Log-spaced bins, 10 per decade from 10 us: the tail spans four decades.
+    edges = [10.0 * 10 ** (i / 10) for i in range(0, 61)]
+    counts = [0] * (len(edges) - 1)
+    for d in durations:
+        i = min(len(counts) - 1, max(0, int(math.floor(10 * math.log10(max(d, 10.0) / 10.0)))))
+        counts[i] += 1
     result = {
         "method": method,
         "steps_timed": len(durations),
@@ -96,8 +108,45 @@ def step_times(path, method, out):
         "min_us": durations[0],
         "max_us": durations[-1],
         "mean_us": sum(durations) / len(durations),
+        # The tail: steps above 4 x the median, how many and how much of the run's time.
+        "slow_fraction": len(slow) / len(durations),
+        "slow_time_share": sum(slow) / sum(durations),
+        "histogram": {"edges_us": edges, "counts": counts},
     }
     json.dump(result, open(out, "w"))
+
+
+def histogram_png(steps_json, out):
+    """A PNG of the step-time histogram (log-x bins, log-y counts), written with zlib only
+    (no plotting library on the bench machine): one bar per bin, the p50/p99 marked."""
+    import struct
+    import zlib
+    h = load(steps_json)
+    counts, edges = h["histogram"]["counts"], h["histogram"]["edges_us"]
+    width, height, bar = 8 * len(counts) + 20, 240, 8
+    img = [[(255, 255, 255)] * width for _ in range(height)]
+    top = max(math.log10(c + 1) for c in counts) or 1.0
+    for i, c in enumerate(counts):
+        hgt = int((height - 30) * math.log10(c + 1) / top)
+        for y in range(height - 20 - hgt, height - 20):
+            for x in range(10 + i * bar, 10 + i * bar + bar - 1):
+                img[y][x] = (60, 90, 160)
+    def mark(value, color):
+        i = next((k for k in range(len(counts)) if edges[k + 1] > value), len(counts) - 1)
+        for y in range(5, height - 20):
+            img[y][10 + i * bar + bar // 2] = color
+    mark(h["p50_us"], (0, 150, 0))
+    mark(h["p99_us"], (200, 0, 0))
+    for decade in range(7):  # ticks at 10 us, 100 us, ..., 10 s
+        x = 10 + decade * 10 * bar
+        if x < width:
+            for y in range(height - 20, height - 10):
+                img[y][x] = (0, 0, 0)
+    raw = b"".join(b"\x00" + bytes(v for px in row for v in px) for row in img)
+    chunk = lambda tag, data: struct.pack(">I", len(data)) + tag + data + struct.pack(">I", zlib.crc32(tag + data) & 0xffffffff)
+    png = (b"\x89PNG\r\n\x1a\n" + chunk(b"IHDR", struct.pack(">IIBBBBB", width, height, 8, 2, 0, 0, 0)) +
+           chunk(b"IDAT", zlib.compress(raw, 9)) + chunk(b"IEND", b""))
+    open(out, "wb").write(png)
 
 
 # --- assemble -------------------------------------------------------------------------
@@ -291,7 +340,15 @@ def assemble(work, out):
     plain = load(os.path.join(work, "cosim-plain.summary.json"), required=False)
     secure = load(os.path.join(work, "cosim-secure.summary.json"), required=False)
     security = None
-    if plain and secure:
+    variants = load(os.path.join(work, "security.json"), required=False)
+    if variants:
+        # deploy/bench/security.sh: the plant's step p50, plain against the chosen governance.
+        v = variants["variants"]
+        security = {"steps": variants["steps"], "plain_step_us": v["plain"]["p50_us"],
+                    "secure_step_us": v["chosen"]["p50_us"], "secure_over_plain": v["chosen"]["over_plain_p50"],
+                    "measure": "step p50 (the plant's clock), median of alternated repetitions",
+                    "variants": variants}
+    elif plain and secure:
         plain_us = 1e6 * plain["wall_s"] / plain["steps"]
         secure_us = 1e6 * secure["wall_s"] / secure["steps"]
         security = {"steps": plain["steps"], "plain_step_us": plain_us, "secure_step_us": secure_us,
@@ -310,6 +367,7 @@ def assemble(work, out):
     law_ns = to_unit(kernels["BM_LawTorques"], "ns")
     p50 = steps_t["p50_us"] if steps_t else None
     p99 = steps_t["p99_us"] if steps_t else None
+    tail = lambda k: steps_t.get(k) if steps_t else None
     result = {
         "dds_rtt_p50_us": ping["p50_us"],
         "dds_rtt_p99_us": ping["p99_us"],
@@ -320,6 +378,14 @@ def assemble(work, out):
         "dds_rtt_slice_p99_us": ping_slice["p99_us"] if ping_slice else None,
         "cosim_step_p50_us": p50,
         "cosim_step_p99_us": p99,
+        "cosim_step_p90_us": tail("p90_us"),
+        "cosim_step_p999_us": tail("p999_us"),
+        "cosim_step_max_us": tail("max_us"),
+        "cosim_step_clock_mean_us": tail("mean_us"),
+        "cosim_step_slow_fraction": tail("slow_fraction"),
+        "cosim_step_slow_time_share": tail("slow_time_share"),
+        "cosim_step_histogram": tail("histogram"),
+        "cosim_step_histogram_png": "step-histogram.png" if steps_t else None,
         "cosim_step_mean_us": mean_us,
         "cosim_step_timing": steps_t["method"] if steps_t else
             "unavailable: gyro-plant exposes no per-step timing and perf uprobes are not usable here; "
@@ -431,6 +497,8 @@ def main(argv):
         derive_scenario(argv[2], int(argv[3]), argv[4])
     elif len(argv) >= 2 and argv[1] == "step-times" and len(argv) == 5:
         step_times(argv[2], argv[3], argv[4])
+    elif len(argv) >= 2 and argv[1] == "histogram" and len(argv) == 4:
+        histogram_png(argv[2], argv[3])
     elif len(argv) >= 2 and argv[1] == "assemble" and len(argv) == 4:
         assemble(argv[2], argv[3])
     else:

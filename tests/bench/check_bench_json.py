@@ -11,7 +11,7 @@ NUMBERS = ["dds_rtt_p50_us", "dds_rtt_p99_us", "cosim_step_mean_us", "cosim_step
            "tap_step_p50_us", "notap_step_p50_us", "tap_overhead_ratio", "tap_cpu_percent",
            "h5_step_p50_us", "noh5_step_p50_us", "h5_overhead_ratio", "h5_logger_rows_per_cpu_s",
            "noh5_logger_rows_per_cpu_s", "h5_bytes_per_row"]
-PER_STEP = ["cosim_step_p50_us", "cosim_step_p99_us"]
+PER_STEP = ["cosim_step_p50_us", "cosim_step_p99_us", "cosim_step_p90_us", "cosim_step_p999_us", "cosim_step_max_us"]
 PROCESSES = ["gyro-trajectory", "gyro-plant", "gyro-correction", "gyro-logger", "gyro-sim"]
 MACHINE = ["cpu_model", "cores", "kernel", "date"]
 
