@@ -3,6 +3,9 @@
 #include <hdf5.h>
 
 #include <malloc.h>
+
+#include <cerrno>
+#include <cstring>
 #include <unistd.h>
 
 #include <mutex>
@@ -178,14 +181,14 @@ RunH5::RunH5(const std::string& path, const config::Scenario& scenario, const st
     // Every object exists: from here on only the datasets grow, which SWMR allows.
     check(H5Fstart_swmr_write(file_), "H5Fstart_swmr_write", path);
   } catch (const WriteError& e) {
-    abandon();
-    throw WriteError(e.what() + std::string(" (run.h5 removed)"));
+    throw WriteError(e.what() + abandon());
   }
 }
 
-void RunH5::abandon() noexcept {
+std::string RunH5::abandon() noexcept {
   close_ids();
-  ::unlink(path_.c_str());
+  if (::unlink(path_.c_str()) == 0 || errno == ENOENT) return " (run.h5 removed)";
+  return std::string(" (run.h5 could not be removed: ") + std::strerror(errno) + "; its rows may be wrong)";
 }
 
 RunH5::~RunH5() { close_ids(); }  // without a flush: RunTables decides what reaches the file
@@ -288,8 +291,7 @@ void RunH5::close(const std::string& status, const std::string& error) {
     file_ = -1;
     check(H5Fclose(file), "H5Fclose", path_);
   } catch (const WriteError& e) {
-    abandon();
-    throw WriteError(e.what() + std::string(" (run.h5 removed)"));
+    throw WriteError(e.what() + abandon());
   }
 }
 

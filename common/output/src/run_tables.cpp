@@ -121,9 +121,9 @@ void RunTables::write(Batch& batch) noexcept {
       if (h5_) h5_->flush();
     } catch (const WriteError& e) {
       // The CSVs hold this flush's rows: they stay; run.h5 goes (RunH5::abandon).
-      h5_->abandon();
+      const std::string what = h5_->abandon();
       h5_.reset();
-      throw WriteError(e.what() + std::string(" (run.h5 removed)"));
+      throw WriteError(e.what() + what);
     }
     batch.csv_written = true;
   } catch (...) {

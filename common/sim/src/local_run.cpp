@@ -64,9 +64,16 @@ output::RunSummary run_local(const config::Scenario& scenario, const std::string
   summary.take_tables(tables ? &*tables : nullptr, scenario);
   summary.samples_per_topic["records"] = summary.rows();  // as the distributed logger counts: one per step
   summary.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count();
-  summary_file.write(scenario, summary);
+  std::string then;  // the run's own error first, then what could not be written after it
+  try {
+    summary_file.write(scenario, summary);
+  } catch (const output::WriteError& e) {
+    if (summary.status != "failed") throw;
+    then = std::string("; then: ") + e.what();
+  }
   if (summary.status == "failed") {
-    throw std::runtime_error("run failed (the tables end at step " + std::to_string(summary.last_step) + "): " + summary.error);
+    throw std::runtime_error("run failed (the tables end at step " + std::to_string(summary.last_step) +
+                             "): " + summary.error + then);
   }
   return summary;
 }

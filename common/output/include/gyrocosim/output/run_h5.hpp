@@ -43,8 +43,9 @@ class RunH5 {
   void close(const std::string& status, const std::string& error);
   // After a failed write of its own: closes and deletes the file. HDF5 may have written a
   // dataset's new extent without its data (rows of zeros or garbage), and the file cannot
-  // be cut back to a row: no run.h5 is better than one that holds wrong numbers.
-  void abandon() noexcept;
+  // be cut back to a row: no run.h5 is better than one that holds wrong numbers. Returns
+  // what became of it, for the error: " (run.h5 removed)" or why it could not be.
+  std::string abandon() noexcept;
 
  private:
   struct Table {
