@@ -15,6 +15,8 @@ mnt="$3/mnt"
 # A mount of an earlier run of this test that was killed: ours, so it goes.
 mountpoint -q "$mnt" 2> /dev/null && umount "$mnt"
 source "$(dirname "${BASH_SOURCE[0]}")/../integration/lib.sh"
+# Under ASan (deploy/test.sh's second stage): HDF5's own leak when a close fails (lsan.supp).
+export LSAN_OPTIONS="${LSAN_OPTIONS:+$LSAN_OPTIONS:}suppressions=$(cd "$(dirname "${BASH_SOURCE[0]}")" && pwd)/lsan.supp"
 mode="${1:?usage: full.sh BIN DOMAIN WORK sim|logger}"
 DISK="$(cd "$(dirname "${BASH_SOURCE[0]}")" && pwd)"
 SCENARIO="$SCENARIOS/flight_short.yaml"   # 1800 steps: gyro-sim flushes at step 1023 and at the end

@@ -10,6 +10,8 @@
 work="$3"
 mountpoint -q "$work/mnt" 2> /dev/null && umount "$work/mnt"  # left by a killed earlier run: ours
 source "$(dirname "${BASH_SOURCE[0]}")/../integration/lib.sh"
+# Under ASan (deploy/test.sh's second stage): HDF5's own leak when a close fails (lsan.supp).
+export LSAN_OPTIONS="${LSAN_OPTIONS:+$LSAN_OPTIONS:}suppressions=$(cd "$(dirname "${BASH_SOURCE[0]}")" && pwd)/lsan.supp"
 SCENARIO="$REPO/deploy/scenarios/aircraft-high-latitude.yaml"   # 36,000 steps: long enough to catch
 
 mnt="$WORK/mnt"
