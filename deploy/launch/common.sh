@@ -170,14 +170,17 @@ gyrocosim_is_role() {
 # fails, the others stop on its FAILED at once), so they meet again; a user or a systemd
 # unit never has to start a secure run twice. GYROCOSIM_STARTUP_RETRY=0 turns it off.
 # The program's stderr goes through tee (kept to read its last words); SIGINT, SIGTERM and
-# SIGHUP are passed on to it, so that it stops as if it had been exec'ed.
+# SIGHUP are passed on to it, so that it stops as if it had been exec'ed; if this script is
+# killed, the kernel sends it SIGTERM (setpriv --pdeathsig, util-linux).
 gyrocosim_run_retrying_startup() {
   local service="$1" bin="$2" ere attempt code child words
   ere="$(cd "$(dirname "${BASH_SOURCE[0]}")/../security" && pwd)/startup-failure.ere"
   words="$(mktemp "${TMPDIR:-/tmp}/gyrocosim-$service-stderr.XXXXXX")"
   for attempt in 1 2; do
     : > "$words"
-    "$bin" "${GYROCOSIM_ARGS[@]}" 2> >(tee -a "$words" >&2) &
+    # --pdeathsig: should this script be killed (SIGKILL, which it cannot pass on), the
+    # program gets SIGTERM from the kernel instead of running on without it.
+    setpriv --pdeathsig TERM -- "$bin" "${GYROCOSIM_ARGS[@]}" 2> >(tee -a "$words" >&2) &
     child=$!
     trap 'kill -INT "$child" 2>/dev/null' INT
     trap 'kill -TERM "$child" 2>/dev/null' TERM

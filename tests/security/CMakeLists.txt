@@ -35,5 +35,5 @@ add_test(NAME integration.hostile_strings
          COMMAND bash ${CMAKE_SOURCE_DIR}/tests/integration/hostile_strings.sh ${CMAKE_BINARY_DIR}/bin 195
                  ${CMAKE_BINARY_DIR}/tests/integration/hostile_strings)
 set_tests_properties(integration.hostile_strings PROPERTIES LABELS "integration;security" TIMEOUT 240)
-# A short loop of secure start-ups (STARTUPS=50 on demand: README "Security").
+# A short loop of secure start-ups (2; STARTUPS=50 on demand: README "Security").
 gyrocosim_security_test(startup_loop 193)

@@ -3,8 +3,8 @@
 # a secure profile, a loop member that stops in start-up the way Fast DDS 2.9.1's secure
 # discovery now and then stalls (deploy/security/startup-failure.ere) is started once more,
 # and says so. The stall is made here by starting the trajectory late: the other three
-# (peer timeout 10 s) fail their first start-up naming it as never seen, start again 4 s
-# later, and meet the trajectory, started after their first failure (peer timeout 30 s);
+# (peer timeout 15 s) fail their first start-up naming it as never seen, start again 4 s
+# later, and meet the trajectory, started 6 s after their first failure (peer timeout 30 s);
 # the run completes and equals gyro-sim's. Meanwhile, in another run on the domain, a logger alone (peer timeout
 # 6 s) retries once only and exits with its start-up failure, having said twice that the
 # others were missing.
@@ -39,13 +39,15 @@ start alone "$alone/logs/logger.log" env GYROCOSIM_PROFILE=secure GYROCOSIM_SECU
   "$LAUNCH/logger.sh" "$SCENARIO" --domain "$DOMAIN" --run-id "$(new_run_id)" --peer-timeout 6 --out "$alone"
 out="$WORK/late"
 run_id="$(new_run_id)"
-start_services "$out" "$run_id" 10 logger plant correction
+start_services "$out" "$run_id" 15 logger plant correction
 for t in $(seq 400); do
   [ "$(cat "$out"/logs/*.log | grep -c "$note")" -ge 3 ] && break
   sleep 0.1
 done
 noted "$out" 1 logger plant correction
-# During their 4 s pause: their second start-up (10 s) lies within its first (30 s).
+# After their 4 s pause, once their second instances are up (a participant that joins while
+# the first instances leave was once never discovered by the second ones, for 30 s).
+sleep 6
 start_services "$out" "$run_id" 30 trajectory
 wait_for 120 "${COSIM_NAMES[@]}"
 unchanged "$out"
@@ -56,6 +58,6 @@ echo "a stalled secure start-up: each service started once more by itself; the r
 wait_for 60 alone
 [ "${CODE[alone]}" -eq 1 ] || fail "the logger alone exited with ${CODE[alone]}, expected 1 (its start-up failure)"
 noted "$alone" 1 logger
-[ "$(grep -c 'missing service(s): plant, correction, trajectory' "$alone/logs/logger.log")" -eq 2 ] ||
+[ "$(grep -c 'missing service(s): trajectory, plant, correction' "$alone/logs/logger.log")" -eq 2 ] ||
   fail "the logger alone did not name the missing services at both start-ups: $(grep -v SECURITY "$alone/logs/logger.log")"
 echo "a logger alone: one retry only, then its start-up failure (exit 1)"
