@@ -32,7 +32,7 @@ void run(dds::ServiceContext& context) {
     }
     const model::VehicleState truth = path.at(k);
     vehicle.add(dds::to_msg(truth), k);
-    instruments.add(dds::to_msg(trajectory::instruments(truth, scenario.vehicle.instruments)), k);
+    instruments.add(dds::to_msg(path.instruments(k, truth, scenario.vehicle.instruments)), k);
     if (vehicle.full() || k == last) send(k);
   }
   session.finish(last);

@@ -252,7 +252,7 @@ TEST_F(TrackFiles, ScenarioPlaysTheTrack) {
   EXPECT_EQ(sc.cosim.duration, 60.0);
   const gyrocosim::trajectory::Trajectory tr(sc);
   EXPECT_NEAR(tr.at(240).lat, v.lat(60) * kDeg, 0.2 / kR);
-  EXPECT_NEAR(tr.instruments(100, {}).speed, 11.5 * kKnot, 1e-12);  // the speed log, not the GNSS
+  EXPECT_NEAR(tr.instruments(100, tr.at(100), {}).speed, 11.5 * kKnot, 1e-12);  // the speed log, not the GNSS
   const auto json = gyrocosim::config::resolved_json(sc);
   EXPECT_NE(json.find("\"fixes\": 61"), std::string::npos) << json;
   EXPECT_NE(json.find("\"skipped\": {\"invalid\": 0, \"void_fix\": 0, \"out_of_order\": 0, \"other\": 61}"), std::string::npos);

@@ -43,7 +43,7 @@ output::RunSummary run_local(const config::Scenario& scenario, const std::string
     for (std::int64_t k = 0; k <= n; ++k) {
       const double t = model::step_time_s(k, dt_ns);
       const model::VehicleState veh = vehicle.at(k);
-      const model::Instruments ins = trajectory::instruments(veh, scenario.vehicle.instruments);
+      const model::Instruments ins = vehicle.instruments(k, veh, scenario.vehicle.instruments);
       const model::GyroAngles x = plant->state();
       const model::Measurement meas = model::measure(x, veh.course);
       const model::Torques tq = law->torques(meas, ins, t);

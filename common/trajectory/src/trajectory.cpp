@@ -84,11 +84,13 @@ model::VehicleState Trajectory::at(std::int64_t step) const {
   return fly(leg.state, earth_, elapsed);
 }
 
-model::Instruments Trajectory::instruments(std::int64_t step, const config::InstrumentErrors& errors) const {
-  model::VehicleState truth = at(step);
+model::Instruments Trajectory::instruments(std::int64_t step, const model::VehicleState& truth,
+                                          const config::InstrumentErrors& errors) const {
+  if (!track_) return trajectory::instruments(truth, errors);
   // A track's speed log (VHW, VBW) is what the correction computer's log reads.
-  if (track_) truth.speed = tracks::sample_log_speed(*track_, model::step_time_s(step, dt_ns_), truth.speed);
-  return trajectory::instruments(truth, errors);
+  model::VehicleState logged = truth;
+  logged.speed = tracks::sample_log_speed(*track_, model::step_time_s(step, dt_ns_), truth.speed);
+  return trajectory::instruments(logged, errors);
 }
 
 model::Instruments instruments(const model::VehicleState& truth, const config::InstrumentErrors& errors) {

@@ -22,9 +22,10 @@ class Trajectory {
   // The true motion at t_k = k dt; the velocity is that of the leg flown over [t_k, t_k + dt).
   model::VehicleState at(std::int64_t step) const;
   std::int64_t steps() const { return steps_; }
-  // What the instruments report at step k: as the free function below, except that a
-  // recorded track's speed log (when it has one) replaces the true speed.
-  model::Instruments instruments(std::int64_t step, const config::InstrumentErrors& errors) const;
+  // What the instruments report at step k, `truth` being at(k): as the free function below,
+  // except that a recorded track's speed log (when it has one) replaces the true speed.
+  model::Instruments instruments(std::int64_t step, const model::VehicleState& truth,
+                                 const config::InstrumentErrors& errors) const;
 
  private:
   struct LegStart {
