@@ -25,7 +25,7 @@ add_executable(fastdds_session_key_test session_key_test.cpp)
 target_compile_options(fastdds_session_key_test PRIVATE ${GYROCOSIM_WARNINGS})
 target_link_libraries(fastdds_session_key_test PRIVATE gyrocosim_dds GTest::gtest GTest::gtest_main ${CMAKE_DL_LIBS})
 set_target_properties(fastdds_session_key_test PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/tests)
-gtest_discover_tests(fastdds_session_key_test DISCOVERY_TIMEOUT 60 PROPERTIES LABELS "unit;security")
+gtest_discover_tests(fastdds_session_key_test DISCOVERY_TIMEOUT 60 PROPERTIES LABELS unit)
 
 # Issue 19 (domains 191-199): a valid identity speaking for another role.
 gyrocosim_security_test(impersonation 191)
