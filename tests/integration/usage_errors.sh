@@ -34,4 +34,10 @@ expect gyro-stability "SCENARIO.yaml"
 expect gyro-plant "no scenario file"
 expect gyro-logger "--out DIR is required" "$scenario"
 expect gyro-standalone-correction "--domain needs a value" "$scenario" --domain
+for p in gyro-tap gyro-monitor; do  # observers: no scenario file
+  expect "$p" "--frobnicate" --frobnicate
+done
+expect gyro-tap "--every 0: expected an integer in [1," --every 0
+expect gyro-monitor "--listen needs a value" --listen
+expect gyro-monitor "expected HOST:PORT" --listen nohost
 echo "PASS: every program exits $usage_code on a usage error"
