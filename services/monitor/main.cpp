@@ -11,12 +11,11 @@
 #include <iostream>
 #include <thread>
 
-#include <fastdds/dds/subscriber/DataReader.hpp>
-#include <fastdds/dds/subscriber/SampleInfo.hpp>
 
 #include "gyrocosim/config/error.hpp"
 #include "gyrocosim/dds/error.hpp"
 #include "gyrocosim/dds/exit.hpp"
+#include "gyrocosim/dds/observer_reader.hpp"
 #include "gyrocosim/dds/participant.hpp"
 #include "gyrocosim/dds/qos.hpp"
 #include "gyrocosim/dds/session.hpp"
@@ -27,42 +26,9 @@
 namespace gyrocosim {
 namespace {
 
-namespace fdds = eprosima::fastdds::dds;
-
 // How often the monitor takes what arrived (the readers' histories hold more than arrives
 // meanwhile at full speed), as gyro-tap does.
 constexpr std::chrono::milliseconds kTick{50};
-
-// One best-effort reader of `Msg`, deleted before the participant (as gyro-tap's).
-template <class Msg, class PubSubType>
-class ObserverReader {
- public:
-  ObserverReader(dds::Participant& participant, const char* topic) : participant_(participant) {
-    fdds::Topic* t = participant.topic(topic, fdds::TypeSupport(new PubSubType()));
-    reader_ = dds::check_created(
-        participant.subscriber()->create_datareader(t, dds::observer_reader_qos(participant, topic), nullptr),
-        std::string("the observer's reader of topic '") + topic + "'");
-  }
-  ~ObserverReader() {
-    if (std::uncaught_exceptions() > 0) dds::arm_exit_watchdog(kExitFailed);
-    participant_.subscriber()->delete_datareader(reader_);
-  }
-  ObserverReader(const ObserverReader&) = delete;
-  ObserverReader& operator=(const ObserverReader&) = delete;
-
-  template <class Take>
-  void drain(const Take& take) {
-    Msg sample;
-    fdds::SampleInfo info;
-    while (reader_->take_next_sample(&sample, &info) == dds::ReturnCode::RETCODE_OK) {
-      if (info.valid_data) take(sample, dds::writer_id(info.publication_handle));
-    }
-  }
-
- private:
-  dds::Participant& participant_;
-  fdds::DataReader* reader_ = nullptr;
-};
 
 std::string instance_name() {
   char host[64] = "?";
@@ -109,14 +75,14 @@ int serve(const monitor::Options& options) {
             << std::flush;
 
   std::unique_ptr<dds::Participant> participant;
-  std::unique_ptr<ObserverReader<msg::Status, msg::StatusPubSubType>> status;
-  std::unique_ptr<ObserverReader<msg::RecordBatch, msg::RecordBatchPubSubType>> records;
+  std::unique_ptr<dds::ObserverReader<msg::Status, msg::StatusPubSubType>> status;
+  std::unique_ptr<dds::ObserverReader<msg::RecordBatch, msg::RecordBatchPubSubType>> records;
   if (options.run_dir.empty()) {
     dds::load_profiles(options.profile);
     const std::string partition = options.run_id ? dds::run_partition(*options.run_id) : dds::kAnyRunPartition;
     participant = std::make_unique<dds::Participant>(options.domain, instance_name(), partition);
-    status = std::make_unique<ObserverReader<msg::Status, msg::StatusPubSubType>>(*participant, dds::kStatusTopic);
-    records = std::make_unique<ObserverReader<msg::RecordBatch, msg::RecordBatchPubSubType>>(
+    status = std::make_unique<dds::ObserverReader<msg::Status, msg::StatusPubSubType>>(*participant, dds::kStatusTopic);
+    records = std::make_unique<dds::ObserverReader<msg::RecordBatch, msg::RecordBatchPubSubType>>(
         *participant, dds::TopicTraits<msg::RecordBatch>::name);
   }
   for (;;) {

@@ -10,6 +10,7 @@
 
 #include "gyrocosim/config/json.hpp"
 #include "gyrocosim/dds/command_line.hpp"
+#include "gyrocosim/dds/observer_reader.hpp"
 #include "gyrocosim/dds/session.hpp"
 #include "gyrocosim/dds/topics.hpp"
 
@@ -68,33 +69,6 @@ void split_instance(const std::string& instance, std::string& program, std::stri
   program = instance.substr(0, at);
   host = instance.substr(at + 1, colon - at - 1);
   pid = instance.substr(colon + 1);
-}
-
-// What the records of a batch must be (as gyro-tap checks them): 1 to 32 steps inside the run,
-// t_ns = step * dt, finite numbers. Empty when good.
-std::string check_records(const msg::RecordBatch& batch, std::int64_t steps, std::int64_t dt_ns) {
-  const std::size_t n = batch.records().size();
-  const std::int64_t step = batch.step();
-  if (n < 1 || n > dds::kBatchSteps) {
-    return "a batch of " + std::to_string(n) + " steps (1 to " + std::to_string(dds::kBatchSteps) + " allowed)";
-  }
-  if (step < 0 || step > steps - static_cast<std::int64_t>(n) + 1) {
-    return "steps " + std::to_string(step) + " to " + std::to_string(step + static_cast<std::int64_t>(n) - 1) +
-           " (this run has steps 0 to " + std::to_string(steps) + ")";
-  }
-  const std::int64_t t_ns = batch.t_ns();
-  const bool time_ok =
-      step == 0 ? t_ns == 0 : t_ns > 0 && t_ns % step == 0 && (dt_ns == 0 || t_ns / step == dt_ns);
-  if (!time_ok) return "step " + std::to_string(step) + ": t_ns = " + std::to_string(t_ns) + " is not step * dt_ns";
-  for (std::size_t i = 0; i < n; ++i) {
-    for (const dds::Field& f : dds::BatchTraits<msg::RecordBatch>::fields(batch.records()[i])) {
-      if (!std::isfinite(f.second)) {
-        return "step " + std::to_string(step + static_cast<std::int64_t>(i)) + ": field '" + f.first + "' is " +
-               format("%g", f.second);
-      }
-    }
-  }
-  return {};
 }
 
 }  // namespace
@@ -278,7 +252,7 @@ void Monitor::on_records(const msg::RecordBatch& batch, const federation::Writer
   if (options_.run_id && batch.run_id() != *options_.run_id) return;
   Run* run = run_for(batch.run_id(), -1);
   if (run == nullptr || run->recorded) return;  // no member heard yet: the run's last step is not known
-  const std::string error = check_records(batch, run->steps, run->dt_ns);
+  const std::string error = dds::record_batch_error(batch, run->steps, run->dt_ns);
   if (!error.empty()) return bad(kRecordsTopic, writer, error);
   if (batch.step() > 0) run->dt_ns = batch.t_ns() / batch.step();
   // Without dt (a first batch from step 0) only step 0's time is known.

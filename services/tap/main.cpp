@@ -10,11 +10,10 @@
 #include <iostream>
 #include <thread>
 
-#include <fastdds/dds/subscriber/DataReader.hpp>
-#include <fastdds/dds/subscriber/SampleInfo.hpp>
 
 #include "gyrocosim/dds/error.hpp"
 #include "gyrocosim/dds/exit.hpp"
+#include "gyrocosim/dds/observer_reader.hpp"
 #include "gyrocosim/dds/participant.hpp"
 #include "gyrocosim/dds/qos.hpp"
 #include "gyrocosim/dds/session.hpp"
@@ -24,45 +23,9 @@
 namespace gyrocosim {
 namespace {
 
-namespace fdds = eprosima::fastdds::dds;
-
 // How often the tap takes what arrived; the readers' histories (kObserverDepth) hold
 // more than arrives meanwhile at full speed.
 constexpr std::chrono::milliseconds kTick{50};
-
-// One best-effort reader of `Msg`, deleted before the participant.
-template <class Msg, class PubSubType>
-class ObserverReader {
- public:
-  ObserverReader(dds::Participant& participant, const char* topic) : participant_(participant) {
-    fdds::Topic* t = participant.topic(topic, fdds::TypeSupport(new PubSubType()));
-    reader_ = dds::check_created(
-        participant.subscriber()->create_datareader(t, dds::observer_reader_qos(participant, topic), nullptr),
-        std::string("the observer's reader of topic '") + topic + "'");
-  }
-  ~ObserverReader() {
-    if (std::uncaught_exceptions() > 0) dds::arm_exit_watchdog(kExitFailed);  // the teardown is bounded
-    participant_.subscriber()->delete_datareader(reader_);
-  }
-  ObserverReader(const ObserverReader&) = delete;
-  ObserverReader& operator=(const ObserverReader&) = delete;
-
-  // Hands every sample taken, with its writer, to `take`.
-  template <class Take>
-  void drain(const Take& take) {
-    Msg sample;
-    fdds::SampleInfo info;
-    while (reader_->take_next_sample(&sample, &info) == dds::ReturnCode::RETCODE_OK) {
-      if (!info.valid_data) continue;
-      const federation::WriterId writer = dds::writer_id(info.publication_handle);
-      take(sample, writer);
-    }
-  }
-
- private:
-  dds::Participant& participant_;
-  fdds::DataReader* reader_ = nullptr;
-};
 
 std::string instance_name() {
   char host[64] = "?";
@@ -74,8 +37,9 @@ int watch(const tap::Options& options) {
   dds::load_profiles(options.profile);
   const std::string partition = options.run_id ? dds::run_partition(*options.run_id) : dds::kAnyRunPartition;
   dds::Participant participant(options.domain, instance_name(), partition);
-  ObserverReader<msg::Status, msg::StatusPubSubType> status(participant, dds::kStatusTopic);
-  ObserverReader<msg::RecordBatch, msg::RecordBatchPubSubType> records(participant, dds::TopicTraits<msg::RecordBatch>::name);
+  dds::ObserverReader<msg::Status, msg::StatusPubSubType> status(participant, dds::kStatusTopic);
+  dds::ObserverReader<msg::RecordBatch, msg::RecordBatchPubSubType> records(participant,
+                                                                    dds::TopicTraits<msg::RecordBatch>::name);
   tap::Tap tap(options, std::cout, std::cerr);
   const auto start = std::chrono::steady_clock::now();
   for (;;) {

@@ -9,6 +9,7 @@
 #include <stdexcept>
 
 #include "gyrocosim/dds/command_line.hpp"
+#include "gyrocosim/dds/observer_reader.hpp"
 #include "gyrocosim/dds/session.hpp"
 #include "gyrocosim/dds/topics.hpp"
 
@@ -179,34 +180,6 @@ void Tap::on_status(const msg::Status& sample, const federation::WriterId& write
   if (options_.run_id && s.role == Role::logger && s.state == State::finished) finish_pending_ = !finished_;
 }
 
-std::string Tap::check_records(const msg::RecordBatch& batch, const Run& run) const {
-  const std::size_t n = batch.records().size();
-  const std::int64_t step = batch.step();
-  if (n < 1 || n > dds::kBatchSteps) {
-    return "a batch of " + std::to_string(n) + " steps (1 to " + std::to_string(dds::kBatchSteps) + " allowed)";
-  }
-  if (step < 0 || step > run.steps - static_cast<std::int64_t>(n) + 1) {
-    return "steps " + std::to_string(step) + " to " + std::to_string(step + static_cast<std::int64_t>(n) - 1) +
-           " (this run has steps 0 to " + std::to_string(run.steps) + ")";
-  }
-  const std::int64_t t_ns = batch.t_ns();
-  const bool time_ok = step == 0 ? t_ns == 0
-                                 : t_ns > 0 && t_ns % step == 0 && (run.dt_ns == 0 || t_ns / step == run.dt_ns);
-  if (!time_ok) {
-    return "step " + std::to_string(step) + ": t_ns = " + std::to_string(t_ns) + " is not step * dt_ns" +
-           (run.dt_ns > 0 ? " (dt_ns = " + std::to_string(run.dt_ns) + ")" : std::string());
-  }
-  for (std::size_t i = 0; i < n; ++i) {
-    for (const dds::Field& f : dds::BatchTraits<msg::RecordBatch>::fields(batch.records()[i])) {
-      if (!std::isfinite(f.second)) {
-        return "step " + std::to_string(step + static_cast<std::int64_t>(i)) + ": field '" + f.first + "' is " +
-               format("%g", f.second);
-      }
-    }
-  }
-  return {};
-}
-
 void Tap::on_records(const msg::RecordBatch& batch, const federation::WriterId& writer, double now_s) {
   if (options_.run_id && batch.run_id() != *options_.run_id) {
     return bad(kRecordsTopicName, writer, sender_name(writer),
@@ -214,7 +187,7 @@ void Tap::on_records(const msg::RecordBatch& batch, const federation::WriterId& 
   }
   Run* run = run_for(batch.run_id());
   if (run == nullptr) return;  // no member of it heard yet: its last step is not known
-  const std::string error = check_records(batch, *run);
+  const std::string error = dds::record_batch_error(batch, run->steps, run->dt_ns);
   if (!error.empty()) return bad(kRecordsTopicName, writer, sender_name(writer), error);
   if (batch.step() > 0) run->dt_ns = batch.t_ns() / batch.step();
   // Without dt (a first batch from step 0) only step 0's time is known.

@@ -76,7 +76,6 @@ class Tap {
   void bad(const char* topic, const federation::WriterId& writer, const std::string& sender,
            const std::string& what);
   std::string sender_name(const federation::WriterId& writer) const;
-  std::string check_records(const msg::RecordBatch& batch, const Run& run) const;
   void take_element(Run& run, std::uint64_t run_id, const msg::RecordBatch& batch, std::size_t i, double now_s);
   void report(std::uint64_t run_id, Run& run, const Latest& at, double now_s);
   void list(double now_s);
