@@ -239,7 +239,7 @@ done
 [ -z "$others" ] || echo "run.sh: stopped because of it:$others (logs in $logs)" >&2
 # A secure start-up that stalled (Fast DDS 2.9.1) is started again by the launch scripts
 # themselves, once (launch/common.sh, gyrocosim_run_retrying_startup): said here too.
-retried="$(grep -l 'NOTE: the secure start-up stalled' "$logs"/*.log 2>/dev/null | xargs -r -n 1 basename | sed 's/\.log$//' | tr '\n' ' ')"
+retried="$(grep -l 'NOTE: the secure start-up stalled' "$logs"/*.log 2>/dev/null | xargs -r -n 1 basename | sed 's/\.log$//' | tr '\n' ' ' || true)"
 [ -z "$retried" ] || echo "run.sh: the secure start-up stalled (Fast DDS 2.9.1's secure discovery); started once more by" \
                           "the launch scripts: ${retried% } (see $logs)" >&2
 if [ -n "$culprits$others$interrupted" ]; then
