@@ -2,7 +2,8 @@
 # The whole test suite: installs what is missing, builds (Release) into build/, runs ctest;
 # then builds the project again with AddressSanitizer + UndefinedBehaviorSanitizer into
 # build-asan/ and runs the unit and integration tests there (not the soak and benchmark
-# tests: they measure time and memory, which the sanitizers change).
+# tests: they measure time and memory, which the sanitizers change; nor those labelled
+# release-only in tests/CMakeLists.txt: repetitions of paths covered there).
 # Usage: deploy/test.sh [extra ctest arguments for both stages, e.g. -R plant -L unit]
 #   GYROCOSIM_SANITIZE_STAGE=0 leaves the sanitizer stage out.
 set -euo pipefail
@@ -33,7 +34,7 @@ rm -rf "$reports" && mkdir -p "$reports"
 export UBSAN_OPTIONS="print_stacktrace=1:halt_on_error=1:log_path=$reports/ubsan"
 export ASAN_OPTIONS="new_delete_type_mismatch=0:log_path=$reports/asan"
 status=0
-(cd "$asan" && ctest --output-on-failure -j"$jobs" --timeout 900 -L 'unit|integration' -LE 'soak|bench' "$@") ||
+(cd "$asan" && ctest --output-on-failure -j"$jobs" --timeout 900 -L 'unit|integration' -LE 'soak|bench|release-only' "$@") ||
   status=$?
 if [ -n "$(ls -A "$reports")" ]; then
   echo "test.sh: sanitizer reports:" >&2

@@ -55,3 +55,4 @@ add_subdirectory(approval)
 add_subdirectory(disk)
 add_subdirectory(monitor)
 add_subdirectory(campaign)
+

@@ -5,5 +5,5 @@ foreach(case load_run_csv load_run_hdf5 compare_runs bad_input bad_hdf5 load_cam
   add_test(NAME analysis.${case}
            COMMAND ${GYROCOSIM_DEBIAN_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/analysis_test.py ${CMAKE_SOURCE_DIR}
                    ${CMAKE_BINARY_DIR}/bin ${CMAKE_CURRENT_BINARY_DIR}/${case} ${case})
-  set_tests_properties(analysis.${case} PROPERTIES LABELS integration TIMEOUT 60)
+  set_tests_properties(analysis.${case} PROPERTIES LABELS analysis TIMEOUT 60)
 endforeach()
