@@ -15,6 +15,7 @@
 #include "gyrocosim/config/error.hpp"
 #include "gyrocosim/dds/error.hpp"
 #include "gyrocosim/dds/exit.hpp"
+#include "gyrocosim/dds/observer_main.hpp"
 #include "gyrocosim/dds/observer_reader.hpp"
 #include "gyrocosim/dds/participant.hpp"
 #include "gyrocosim/dds/qos.hpp"
@@ -29,12 +30,6 @@ namespace {
 // How often the monitor takes what arrived (the readers' histories hold more than arrives
 // meanwhile at full speed), as gyro-tap does.
 constexpr std::chrono::milliseconds kTick{50};
-
-std::string instance_name() {
-  char host[64] = "?";
-  gethostname(host, sizeof host - 1);
-  return "gyro-monitor@" + std::string(host) + ":" + std::to_string(getpid());
-}
 
 // The page's files: --assets, else share/gyrocosim/monitor beside the program's bin/.
 std::string assets_dir(const monitor::Options& options) {
@@ -80,7 +75,7 @@ int serve(const monitor::Options& options) {
   if (options.run_dir.empty()) {
     dds::load_profiles(options.profile);
     const std::string partition = options.run_id ? dds::run_partition(*options.run_id) : dds::kAnyRunPartition;
-    participant = std::make_unique<dds::Participant>(options.domain, instance_name(), partition);
+    participant = std::make_unique<dds::Participant>(options.domain, dds::instance_name("gyro-monitor"), partition);
     status = std::make_unique<dds::ObserverReader<msg::Status, msg::StatusPubSubType>>(*participant, dds::kStatusTopic);
     records = std::make_unique<dds::ObserverReader<msg::RecordBatch, msg::RecordBatchPubSubType>>(
         *participant, dds::TopicTraits<msg::RecordBatch>::name);
@@ -106,30 +101,10 @@ int serve(const monitor::Options& options) {
   }
 }
 
-int monitor_main(int argc, char** argv) {
-  dds::name_exit_watchdog("gyro-monitor");
-  monitor::Options options;
-  try {
-    options = monitor::parse_options(argc, argv);
-  } catch (const std::invalid_argument& e) {
-    std::cerr << "gyro-monitor: " << e.what() << "\n" << monitor::usage() << "\n";
-    return kExitUsage;
-  }
-  if (options.help) {
-    std::cout << monitor::usage() << "\n";
-    return kExitOk;
-  }
-  dds::install_signal_handlers();
-  try {
-    return serve(options);
-  } catch (const std::exception& e) {
-    dds::arm_exit_watchdog(kExitFailed);
-    std::cerr << "gyro-monitor: " << e.what() << "\n";
-    return kExitFailed;
-  }
-}
-
 }  // namespace
 }  // namespace gyrocosim
 
-int main(int argc, char** argv) { return gyrocosim::monitor_main(argc, argv); }
+int main(int argc, char** argv) {
+  return gyrocosim::dds::observer_main(argc, argv, "gyro-monitor", gyrocosim::monitor::parse_options, gyrocosim::monitor::usage,
+                                       gyrocosim::serve);
+}

@@ -13,6 +13,7 @@
 
 #include "gyrocosim/dds/error.hpp"
 #include "gyrocosim/dds/exit.hpp"
+#include "gyrocosim/dds/observer_main.hpp"
 #include "gyrocosim/dds/observer_reader.hpp"
 #include "gyrocosim/dds/participant.hpp"
 #include "gyrocosim/dds/qos.hpp"
@@ -27,16 +28,10 @@ namespace {
 // more than arrives meanwhile at full speed.
 constexpr std::chrono::milliseconds kTick{50};
 
-std::string instance_name() {
-  char host[64] = "?";
-  gethostname(host, sizeof host - 1);
-  return "gyro-tap@" + std::string(host) + ":" + std::to_string(getpid());
-}
-
 int watch(const tap::Options& options) {
   dds::load_profiles(options.profile);
   const std::string partition = options.run_id ? dds::run_partition(*options.run_id) : dds::kAnyRunPartition;
-  dds::Participant participant(options.domain, instance_name(), partition);
+  dds::Participant participant(options.domain, dds::instance_name("gyro-tap"), partition);
   dds::ObserverReader<msg::Status, msg::StatusPubSubType> status(participant, dds::kStatusTopic);
   dds::ObserverReader<msg::RecordBatch, msg::RecordBatchPubSubType> records(participant,
                                                                     dds::TopicTraits<msg::RecordBatch>::name);
@@ -58,30 +53,10 @@ int watch(const tap::Options& options) {
   }
 }
 
-int tap_main(int argc, char** argv) {
-  dds::name_exit_watchdog("gyro-tap");
-  tap::Options options;
-  try {
-    options = tap::parse_options(argc, argv);
-  } catch (const std::invalid_argument& e) {
-    std::cerr << "gyro-tap: " << e.what() << "\n" << tap::usage() << "\n";
-    return kExitUsage;
-  }
-  if (options.help) {
-    std::cout << tap::usage() << "\n";
-    return kExitOk;
-  }
-  dds::install_signal_handlers();
-  try {
-    return watch(options);
-  } catch (const std::exception& e) {
-    dds::arm_exit_watchdog(kExitFailed);
-    std::cerr << "gyro-tap: " << e.what() << "\n";
-    return kExitFailed;
-  }
-}
-
 }  // namespace
 }  // namespace gyrocosim
 
-int main(int argc, char** argv) { return gyrocosim::tap_main(argc, argv); }
+int main(int argc, char** argv) {
+  return gyrocosim::dds::observer_main(argc, argv, "gyro-tap", gyrocosim::tap::parse_options, gyrocosim::tap::usage,
+                                       gyrocosim::watch);
+}

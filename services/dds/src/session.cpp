@@ -27,13 +27,6 @@ std::atomic<int> g_signal{0};
 
 extern "C" void on_signal(int signal_number) { g_signal.store(signal_number); }
 
-std::string make_instance(const std::string& program) {
-  char host[256] = {0};
-  if (gethostname(host, sizeof host - 1) != 0) host[0] = '\0';
-  std::string instance = program + "@" + host + ":" + std::to_string(getpid());
-  return instance.substr(0, 63);
-}
-
 federation::ProtocolConfig protocol_config(const SessionConfig& c, const std::string& instance) {
   federation::ProtocolConfig p;
   p.role = static_cast<federation::Role>(c.role);
@@ -53,6 +46,13 @@ eprosima::fastrtps::Duration_t slice(std::chrono::milliseconds wait) {
 }
 
 }  // namespace
+
+std::string instance_name(const std::string& program) {
+  char host[256] = {0};
+  if (gethostname(host, sizeof host - 1) != 0) host[0] = '\0';
+  std::string instance = program + "@" + host + ":" + std::to_string(getpid());
+  return instance.substr(0, 63);
+}
 
 void install_signal_handlers() {
   struct sigaction action {};
@@ -120,7 +120,7 @@ class Session::StatusListener : public fdds::DataReaderListener {
 
 Session::Session(const SessionConfig& config)
     : config_(config),
-      instance_(make_instance(config.program)),
+      instance_(instance_name(config.program)),
       protocol_(protocol_config(config, instance_)),
       listener_(std::make_unique<StatusListener>()),
       assert_period_(std::chrono::duration_cast<Clock::duration>(

@@ -60,6 +60,9 @@ inline constexpr std::int32_t kMinHistoryDepth = static_cast<std::int32_t>(kTraj
 // How long a wait sleeps before it looks again at faults and signals.
 inline constexpr std::chrono::milliseconds kWaitSlice{50};
 
+// "program@host:pid", at most 63 characters: how a participant names itself in its Status.
+std::string instance_name(const std::string& program);
+
 struct SessionConfig {
   msg::Role role = msg::ROLE_TRAJECTORY;
   std::string program;  // gyro-plant, ...
