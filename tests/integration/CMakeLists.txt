@@ -80,8 +80,11 @@ add_subdirectory(${CMAKE_SOURCE_DIR}/tests/soak ${CMAKE_BINARY_DIR}/tests/soak)
 # The sanitizer stage of deploy/test.sh runs the unit and integration tests again, except
 # these: each repeats, with another service or another rate, a path that a test run there
 # already covers (fault_stop_plant/logger, fault_kill_plant, packet_loss_30, the other tap
-# modes; the start-up orders are the protocol's unit tests), and CI's time is bounded.
+# modes; malformed Status samples: tap_malformed and hostile_strings; the start-up orders,
+# another run, a missing member and the way out: the protocol's unit tests and multi_run),
+# and CI's time is bounded.
 set(release_only integration.fault_stop_trajectory integration.fault_stop_correction
     integration.fault_kill_trajectory integration.fault_kill_correction integration.fault_kill_logger
-    integration.packet_loss_10 integration.tap_before integration.tap_reattach integration.order_and_repeat)
+    integration.packet_loss_10 integration.tap_before integration.tap_reattach integration.order_and_repeat
+    integration.malformed_status integration.other_run integration.missing_service integration.exit_watchdog)
 set_property(TEST ${release_only} APPEND PROPERTY LABELS release-only)

@@ -53,13 +53,13 @@ out="$WORK/refusal"
 run_id="$(new_run_id)"
 start_run "$out" "$scenario" "$run_id"
 "$LAUNCH/tap.sh" --domain "$DOMAIN" --run-id "$run_id" --topic status --duration 60 > "$out/tap.log" 2>&1 &
-PID[tap]=$!
+tap_pid=$!  # not in PID: wait_all waits for the run's services only
 ALL_PIDS+=($!)
 wait_rows "$out/truth.csv" 50 60
 intrude "$run_id" "$WORK/intruder-version.log" --status-malformed version-control
 wait_all 120
-kill -TERM "${PID[tap]}" 2>/dev/null || true
-wait "${PID[tap]}" || true
+kill -TERM "$tap_pid" 2>/dev/null || true
+wait "$tap_pid" || true
 clean_run_shm
 clean "$out"
 stopped_naming "$out" "speaks protocol version 99" 'x1b[2J\'
@@ -86,14 +86,13 @@ intrude "$run_id" "$WORK/intruder-failed.log" --status-malformed failed-control 
 wait_all 120
 clean_run_shm
 clean "$out"
-message='forged \x1b[2J\x1b]0;owned\x07\x0d\x0aFAKE: ok'
-for s in plant trajectory; do
-  grep -qF -- "failed after step" "$out/logs/$s.log" && grep -qF -- "$message" "$out/logs/$s.log" ||
+# Each names it as it heard it first: from the logger (escaped once), or passed on by a peer
+# that heard it first (escaped once more: \\x1b); never raw (clean, above).
+for s in plant trajectory correction; do
+  grep -F -- 'forged \' "$out/logs/$s.log" | grep -qF -- 'x1b[2J\' ||
     fail "$s does not name the forged failure, escaped: $(cat -v "$out/logs/$s.log" | tail -n 3)"
 done
-grep -qF -- "peer failed: \"$message" "$out/logs/correction.log" ||
-  fail "the standalone correction computer does not name the failure, escaped: $(cat -v "$out/logs/correction.log" | tail -n 3)"
-python3 - "$out/summary.json" "$message" <<'PY' || fail "summary.json: the error is not the escaped message"
+python3 - "$out/summary.json" <<'PY' || fail "summary.json: the error is not the escaped message"
 import json, sys
 s = json.load(open(sys.argv[1]))
 assert s["status"] == "failed", s["status"]
@@ -104,5 +103,5 @@ PY
 for s in "${GYROCOSIM_ROLES[@]}"; do
   [ "${CODE[$s]}" -eq 1 ] || [ "${CODE[$s]}" -eq 2 ] || fail "$s exited with ${CODE[$s]}, expected 1 or 2"
 done
-grep -m 1 -hF -- "$message" "$out/logs/plant.log" | sed 's/^/  /'
+grep -m 1 -hF -- 'forged \' "$out/logs/plant.log" | sed 's/^/  /'
 echo "a forged failure with a hostile message: every service, the standalone one too, and summary.json name it escaped"

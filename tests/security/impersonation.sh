@@ -52,7 +52,9 @@ forge "$WORK/forge-plain.log" 0 "$REPO/deploy/profiles/local.xml" "$run_id"
 wait_for 120 "${COSIM_NAMES[@]}"
 for s in trajectory correction logger; do
   [ "${CODE[cosim-$s]}" -eq 2 ] || fail "control: $s exited with ${CODE[cosim-$s]}, expected 2 (stopped by the forged failure)"
-  grep -q "service plant (gyro-plant@[^)]*) failed after step [0-9]*: forged failure" "$WORK/plain/logs/$s.log" ||
+  # The forged copy carries the step of the plant's Status it copied (-1 before the first).
+  grep -Eq "service plant \(gyro-plant@[^)]*\) failed (after step [0-9]+|before completing any step): forged failure" \
+    "$WORK/plain/logs/$s.log" ||
     fail "control: $s does not name the forged failure: $(tail -n 3 "$WORK/plain/logs/$s.log")"
 done
 echo "control: without security the same forged Status stopped the run (exit codes: trajectory ${CODE[cosim-trajectory]}, plant ${CODE[cosim-plant]}, correction ${CODE[cosim-correction]}, logger ${CODE[cosim-logger]})"
