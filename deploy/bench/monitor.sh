@@ -13,9 +13,6 @@ set -euo pipefail
 
 here="$(cd "$(dirname "${BASH_SOURCE[0]}")" && pwd)"
 repo="$(cd "$here/../.." && pwd)"
-source "$repo/deploy/launch/roles.sh"
-source "$repo/deploy/launch/shm.sh"
-source "$repo/deploy/launch/proc.sh"
 die() { echo "bench/monitor.sh: $*" >&2; exit 1; }
 
 steps=20000 pairs=3 domain=229 work=""
@@ -31,34 +28,18 @@ done
 [[ "$steps" =~ ^[0-9]+$ ]] && [ "$steps" -ge 100 ] || die "--steps $steps: expected an integer >= 100"
 [[ "$pairs" =~ ^[0-9]+$ ]] && [ "$pairs" -ge 1 ] || die "--pairs $pairs: expected an integer >= 1"
 bin="${GYROCOSIM_BIN_DIR:-$repo/build/bin}"
+source "$here/lib.sh"
 for s in sim monitor "${GYROCOSIM_ROLES[@]}"; do [ -x "$bin/gyro-$s" ] || die "$bin/gyro-$s not built"; done
 [ -d "$repo/deploy/monitor/node_modules/puppeteer-core" ] || die "puppeteer-core missing: run deploy/setup.sh"
 export GYROCOSIM_BIN_DIR="$bin" GYROCOSIM_PROFILE=local
-work="${work:-$(mktemp -d /tmp/gyro-bench-monitor.XXXXXX)}"
-mkdir -p "$work"
-shm_file="$work/shm-files"
-: > "$shm_file"
-pids=()
-cleanup() {
-  local p
-  for p in "${pids[@]}"; do kill -TERM "$p" 2>/dev/null || true; done
-  for p in "${pids[@]}"; do wait "$p" 2>/dev/null || true; done
-  local left
-  left="$(shm_leftovers "$shm_file" "$domain" | sort -u)"
-  [ -z "$left" ] || rm -f $left
-}
-trap cleanup EXIT
-
-scenario="$work/voyage-$steps.yaml"
-python3 "$repo/tests/bench/bench_report.py" scenario "$repo/tests/bench/scenarios/voyage-3h.yaml" "$steps" "$scenario"
-"$bin/gyro-sim" "$scenario" --out "$work/reference" > "$work/reference.log" 2>&1 || die "gyro-sim failed: $(cat "$work/reference.log")"
+bench_prepare monitor
 
 # one_run DIR VARIANT
 one_run() {
-  local dir="$1" v="$2" s c run_id mon="" page=""
+  local dir="$1" v="$2" run_id mon="" page=""
   rm -rf "$dir"
   mkdir -p "$dir/logs"
-  run_id="$(od -An -N8 -tu8 /dev/urandom | tr -d ' ')"
+  run_id="$(new_bench_run_id)"
   if [ "$v" = page ]; then
     "$repo/deploy/launch/monitor.sh" --domain "$domain" --run-id "$run_id" --scenario "$scenario" \
       --listen 127.0.0.1:0 > "$dir/logs/monitor.log" 2>&1 &
@@ -77,34 +58,13 @@ one_run() {
     for t in $(seq 600); do [ -f "$dir/page-open" ] && break; exited "$page" && break; sleep 0.1; done
     [ -f "$dir/page-open" ] || die "the browser did not open the page: $(cat "$dir/page.err")"
   fi
-  local -A pid=()
-  for s in "${GYROCOSIM_ROLES[@]}"; do
-    local extra=()
-    [ "$s" = logger ] && extra=(--out "$dir/run")
-    GYROCOSIM_STEP_TIMES="$dir/step-times.txt" \
-      "$repo/deploy/launch/$s.sh" "$scenario" --domain "$domain" --run-id "$run_id" "${extra[@]}" \
-      > "$dir/logs/$s.log" 2>&1 &
-    pid[$s]=$!
-    pids+=($!)
-  done
-  sleep 0.5
-  shm_track "$shm_file" "${pid[@]}" $mon
-  for s in "${GYROCOSIM_ROLES[@]}"; do
-    c=0
-    wait "${pid[$s]}" || c=$?
-    [ "$c" -eq 0 ] || { tail -n 3 "$dir"/logs/*.log >&2; die "$v: $s exited $c ($dir)"; }
-  done
+  watched="$mon" bench_loop "$dir" "$run_id" || { tail -n 3 "$dir"/logs/*.log >&2; die "$v: the run failed ($dir)"; }
   if [ -n "$page" ]; then
     kill -TERM "$page"; wait "$page" || die "the page: $(cat "$dir/page.err")"
     kill -TERM "$mon"; wait "$mon" || true
   fi
   pids=()
-  for f in truth measurements torques vehicle; do
-    cmp -s "$work/reference/$f.csv" "$dir/run/$f.csv" || die "$v: $f.csv differs from gyro-sim's ($dir)"
-  done
-  python3 "$repo/tests/bench/bench_report.py" step-times "$dir/step-times.txt" "gyro-plant GYROCOSIM_STEP_TIMES" \
-    "$dir.steps.json"
-  rm -rf "$dir/run"/*.csv "$dir/run/run.h5" "$dir/step-times.txt"
+  bench_result "$dir" "$v"
 }
 
 for r in $(seq 1 "$pairs"); do
@@ -112,7 +72,7 @@ for r in $(seq 1 "$pairs"); do
   [ $((r % 2)) = 0 ] && order=(page none)
   for v in "${order[@]}"; do
     one_run "$work/$v.$r" "$v"
-    echo "bench/monitor.sh: $v pair $r: step p50 $(python3 -c 'import json,sys; print(round(json.load(open(sys.argv[1]))["p50_us"],1))' "$work/$v.$r.steps.json") us" >&2
+    echo "bench/monitor.sh: $v pair $r: step p50 $(bench_p50 "$work/$v.$r") us" >&2
   done
 done
 

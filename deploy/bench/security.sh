@@ -15,8 +15,6 @@ set -euo pipefail
 
 here="$(cd "$(dirname "${BASH_SOURCE[0]}")" && pwd)"
 repo="$(cd "$here/../.." && pwd)"
-source "$repo/deploy/launch/roles.sh"
-source "$repo/deploy/launch/shm.sh"
 die() { echo "bench/security.sh: $*" >&2; exit 1; }
 
 # name = rtps,metadata,data,discovery,liveliness protection kinds (make-certs.sh's options).
@@ -50,26 +48,10 @@ for v in "${names[@]}"; do
   [ "$v" = plain ] || [ -n "${kinds[$v]:-}" ] || die "unknown variant '$v' (plain ${!kinds[*]})"
 done
 bin="${GYROCOSIM_BIN_DIR:-$repo/build/bin}"
+source "$here/lib.sh"
 for s in sim "${GYROCOSIM_ROLES[@]}"; do [ -x "$bin/gyro-$s" ] || die "$bin/gyro-$s not built"; done
 export GYROCOSIM_BIN_DIR="$bin"
-work="${work:-$(mktemp -d /tmp/gyro-bench-security.XXXXXX)}"
-mkdir -p "$work"
-shm_file="$work/shm-files"
-: > "$shm_file"
-pids=()
-cleanup() {
-  local p
-  for p in "${pids[@]}"; do kill -TERM "$p" 2>/dev/null || true; done
-  for p in "${pids[@]}"; do wait "$p" 2>/dev/null || true; done
-  local left
-  left="$(shm_leftovers "$shm_file" "$domain" | sort -u)"
-  [ -z "$left" ] || rm -f $left
-}
-trap cleanup EXIT
-
-scenario="$work/voyage-$steps.yaml"
-python3 "$repo/tests/bench/bench_report.py" scenario "$repo/tests/bench/scenarios/voyage-3h.yaml" "$steps" "$scenario"
-"$bin/gyro-sim" "$scenario" --out "$work/reference" > "$work/reference.log" 2>&1 || die "gyro-sim failed: $(cat "$work/reference.log")"
+bench_prepare security
 for v in "${names[@]}"; do
   [ "$v" = plain ] && continue
   IFS=, read -r rtps metadata data discovery liveliness <<< "${kinds[$v]}"
@@ -78,43 +60,20 @@ for v in "${names[@]}"; do
     --liveliness-protection "$liveliness" > "$work/certs-$v.log" 2>&1 || die "make-certs.sh ($v): $(cat "$work/certs-$v.log")"
 done
 
-# one_run DIR VARIANT: the four services through their launch scripts; 0 if every one
-# exited 0, 3 if it failed in the secure start-up stall, 1 otherwise.
+# one_run DIR VARIANT: one run; 0 if it completed, 3 if it failed in the secure start-up
+# stall, 1 otherwise.
 one_run() {
-  local dir="$1" v="$2" s p c rc=0 env=(GYROCOSIM_PROFILE=local)
+  local dir="$1" v="$2" env=(GYROCOSIM_PROFILE=local)
   [ "$v" = plain ] || env=(GYROCOSIM_PROFILE=secure GYROCOSIM_SECURITY_DIR="$work/certs-$v")
   rm -rf "$dir"
   mkdir -p "$dir/logs"
-  local run_id
-  run_id="$(od -An -N8 -tu8 /dev/urandom | tr -d ' ')"
-  local -A pid=()
-  for s in "${GYROCOSIM_ROLES[@]}"; do
-    local extra=()
-    [ "$s" = logger ] && extra=(--out "$dir/run")
-    env "${env[@]}" GYROCOSIM_STEP_TIMES="$dir/step-times.txt" \
-      "$repo/deploy/launch/$s.sh" "$scenario" --domain "$domain" --run-id "$run_id" "${extra[@]}" \
-      > "$dir/logs/$s.log" 2>&1 &
-    pid[$s]=$!
-    pids+=($!)
-  done
-  sleep 0.5
-  shm_track "$shm_file" "${pid[@]}"
-  for s in "${GYROCOSIM_ROLES[@]}"; do
-    c=0
-    wait "${pid[$s]}" || c=$?
-    [ "$c" -eq 0 ] || rc=1
-  done
-  pids=()
-  if [ "$rc" -ne 0 ]; then
+  if ! bench_loop "$dir" "$(new_bench_run_id)" "${env[@]}"; then
+    pids=()
     grep -qEf "$repo/deploy/security/startup-failure.ere" "$dir"/logs/*.log && return 3
     return 1
   fi
-  for f in truth measurements torques vehicle; do
-    cmp -s "$work/reference/$f.csv" "$dir/run/$f.csv" || die "$v: $f.csv differs from gyro-sim's ($dir)"
-  done
-  python3 "$repo/tests/bench/bench_report.py" step-times "$dir/step-times.txt" "gyro-plant GYROCOSIM_STEP_TIMES" \
-    "$dir.steps.json"
-  rm -rf "$dir/run"/*.csv "$dir/run/run.h5" "$dir/step-times.txt"
+  pids=()
+  bench_result "$dir" "$v"
 }
 
 for r in $(seq 1 "$reps"); do
@@ -133,7 +92,7 @@ for r in $(seq 1 "$reps"); do
       one_run "$work/$v.$r" "$v" || c=$?
     fi
     [ "$c" = 0 ] || { tail -n 3 "$work/$v.$r"/logs/*.log >&2; die "the $v run $r failed ($work/$v.$r)"; }
-    echo "bench/security.sh: $v run $r: step p50 $(python3 -c 'import json,sys; print(round(json.load(open(sys.argv[1]))["p50_us"],1))' "$work/$v.$r.steps.json") us" >&2
+    echo "bench/security.sh: $v run $r: step p50 $(bench_p50 "$work/$v.$r") us" >&2
   done
 done
 
