@@ -2,7 +2,6 @@
 
 #include <algorithm>
 #include <cmath>
-#include <cstdarg>
 #include <cstdio>
 #include <iostream>
 #include <limits>
@@ -36,17 +35,8 @@ const char* const kColumns =
     "[\"t\",\"alpha\",\"beta\",\"gamma\",\"delta\",\"m_zeta\",\"m_xstar\",\"m_z\",\"m_y1\",\"lat\",\"lon\","
     "\"speed\",\"course\"]";
 
-std::string format(const char* spec, ...) __attribute__((format(printf, 1, 2)));
-std::string format(const char* spec, ...) {
-  char text[256];
-  va_list args;
-  va_start(args, spec);
-  std::vsnprintf(text, sizeof text, spec, args);
-  va_end(args);
-  return text;
-}
-
-std::string hex_id(std::uint64_t id) { return format("0x%016llx", static_cast<unsigned long long>(id)); }
+using dds::format;
+using dds::hex_id;
 
 // Plotted values: 7 digits are more than a plot shows, and keep the frames small.
 std::string num(double v) { return std::isfinite(v) ? format("%.7g", v) : std::string("null"); }

@@ -3,7 +3,6 @@
 #include <algorithm>
 #include <cctype>
 #include <cmath>
-#include <cstdarg>
 #include <cstdio>
 #include <limits>
 #include <stdexcept>
@@ -34,17 +33,8 @@ constexpr double kGoneAfter_s = 10.0;        // list mode: a run whose members a
 const char* const kStatusTopicName = dds::kStatusTopic;
 const char* const kRecordsTopicName = dds::TopicTraits<msg::RecordBatch>::name;
 
-std::string format(const char* spec, ...) __attribute__((format(printf, 1, 2)));
-std::string format(const char* spec, ...) {
-  char text[256];
-  va_list args;
-  va_start(args, spec);
-  std::vsnprintf(text, sizeof text, spec, args);
-  va_end(args);
-  return text;
-}
-
-std::string hex_id(std::uint64_t id) { return format("0x%016llx", static_cast<unsigned long long>(id)); }
+using dds::format;
+using dds::hex_id;
 
 std::string guid(const federation::WriterId& writer) {
   std::string text;

@@ -1,6 +1,7 @@
 #include "gyrocosim/dds/observer_reader.hpp"
 
 #include <cmath>
+#include <cstdarg>
 #include <cstdio>
 
 namespace gyrocosim::dds {
@@ -25,13 +26,23 @@ std::string record_batch_error(const msg::RecordBatch& batch, std::int64_t steps
   for (std::size_t i = 0; i < n; ++i) {
     for (const Field& f : BatchTraits<msg::RecordBatch>::fields(batch.records()[i])) {
       if (!std::isfinite(f.second)) {
-        char value[32];
-        std::snprintf(value, sizeof value, "%g", f.second);
-        return "step " + std::to_string(step + static_cast<std::int64_t>(i)) + ": field '" + f.first + "' is " + value;
+        return "step " + std::to_string(step + static_cast<std::int64_t>(i)) + ": field '" + f.first + "' is " +
+               format("%g", f.second);
       }
     }
   }
   return {};
 }
+
+std::string format(const char* spec, ...) {
+  char text[256];
+  va_list args;
+  va_start(args, spec);
+  std::vsnprintf(text, sizeof text, spec, args);
+  va_end(args);
+  return text;
+}
+
+std::string hex_id(std::uint64_t id) { return format("0x%016llx", static_cast<unsigned long long>(id)); }
 
 }  // namespace gyrocosim::dds

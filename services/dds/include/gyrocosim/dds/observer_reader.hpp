@@ -56,4 +56,9 @@ class ObserverReader {
 // every field finite. Empty when nothing is.
 std::string record_batch_error(const msg::RecordBatch& batch, std::int64_t steps, std::int64_t dt_ns);
 
+// The observers' text: printf into a string (at most 255 characters), and a run id as
+// 0x followed by 16 hex digits.
+std::string format(const char* spec, ...) __attribute__((format(printf, 1, 2)));
+std::string hex_id(std::uint64_t id);
+
 }  // namespace gyrocosim::dds
