@@ -129,6 +129,10 @@ hid_t create_column(hid_t group, const std::string& table, const Column& column,
   return dataset;
 }
 
+// HDF5's automatic error print is per thread (Debian's build is thread-safe), and RunTables
+// may create, flush and close the file on different threads: every entry point turns it off.
+void quiet_this_thread() { H5Eset_auto2(H5E_DEFAULT, nullptr, nullptr); }
+
 void write_column(hid_t dataset, hsize_t from, hsize_t count, hid_t memory_type, const void* data, const std::string& what,
                   const std::string& path) {
   const hsize_t size = from + count;
@@ -148,12 +152,12 @@ RunH5::RunH5(const std::string& path, const config::Scenario& scenario, const st
     // HDF5 1.10 keeps a file whose H5Fclose failed (a full disk) and crashes closing it
     // again in its exit handler (H5F__close_cb): no exit handler; every file is closed here.
     H5dont_atexit();
-    H5Eset_auto2(H5E_DEFAULT, nullptr, nullptr);
     // zlib allocates and frees ~256 KB per chunk compressed; with glibc's default 128 KB trim
     // threshold each free gave the heap's top back to the kernel (brk, TLB flushes, page faults
     // on the next memset): the default flight took 8 s instead of 0.44 s.
     mallopt(M_TRIM_THRESHOLD, 1 << 20);
   });
+  quiet_this_thread();
   try {
     {
       const Handle fapl{file_access(path), H5Pclose};
@@ -194,6 +198,7 @@ std::string RunH5::abandon() noexcept {
 RunH5::~RunH5() { close_ids(); }  // without a flush: RunTables decides what reaches the file
 
 void RunH5::close_ids() noexcept {
+  quiet_this_thread();
   for (Table& table : tables_) {
     for (hid_t dataset : table.datasets) H5Dclose(dataset);
     table.datasets.clear();
@@ -220,9 +225,7 @@ void RunH5::discard_pending() {
 
 void RunH5::flush() {
   if (file_ < 0) return;  // closed: nothing buffered (the logger's idle hook may still call it)
-  // HDF5's error stack is per thread (Debian's build is thread-safe): quiet on the writer
-  // thread too (RunTables' background), as the constructor made the first one.
-  H5Eset_auto2(H5E_DEFAULT, nullptr, nullptr);
+  quiet_this_thread();
   bool pending = false;
   for (const Table& table : tables_) pending = pending || !table.steps.empty();
   if (!pending) return;  // the logger's idle hook calls this whenever it waits
@@ -278,6 +281,7 @@ void RunH5::reopen() {
 
 void RunH5::close(const std::string& status, const std::string& error) {
   if (file_ < 0) return;
+  quiet_this_thread();
   try {
     flush();
     close_file();

@@ -32,6 +32,26 @@ RunTables::RunTables(const std::string& dir, const config::Scenario& scenario, s
     : flush_rows_(flush_rows), background_(background), last_flush_ns_(now_ns()), certificate_tracker_(scenario),
       alpha_on_disk_(alpha_.stats()), certificate_(certificate_tracker_.certificate()) {
   for (std::size_t i = 0; i < tables().size(); ++i) columns_[i] = tables()[i].columns.size() - 1;
+  if (!background_) {
+    open(dir, scenario);
+    return;
+  }
+  writing_in_flight_ = true;  // the files' creation: its error comes out of finish_batch()
+  writer_busy_ = true;
+  writer_ = std::thread([this, dir, scenario] { writer_loop(dir, scenario); });
+}
+
+RunTables::~RunTables() {
+  if (!writer_.joinable()) return;
+  {
+    std::lock_guard<std::mutex> lock(writer_mutex_);
+    writer_stop_ = true;
+  }
+  writer_wake_.notify_one();
+  writer_.join();
+}
+
+void RunTables::open(const std::string& dir, const config::Scenario& scenario) {
   if (scenario.output.csv) {
     for (std::size_t i = 0; i < tables().size(); ++i) {
       std::vector<std::string> header;
@@ -42,8 +62,22 @@ RunTables::RunTables(const std::string& dir, const config::Scenario& scenario, s
   if (scenario.output.hdf5) h5_ = std::make_unique<RunH5>(dir + "/run.h5", scenario, tables());
 }
 
-RunTables::~RunTables() {
-  if (writer_.joinable()) writer_.join();
+void RunTables::writer_loop(const std::string& dir, const config::Scenario& scenario) {
+  try {
+    open(dir, scenario);
+  } catch (...) {
+    writing_.error = std::current_exception();
+  }
+  std::unique_lock<std::mutex> lock(writer_mutex_);
+  for (;;) {
+    writer_busy_ = false;
+    writer_done_.notify_one();
+    writer_wake_.wait(lock, [this] { return writer_busy_ || writer_stop_; });
+    if (!writer_busy_) return;
+    lock.unlock();
+    write(writing_);
+    lock.lock();
+  }
 }
 
 void RunTables::row(std::size_t table, std::int64_t step, double t, std::initializer_list<double> values) {
@@ -90,7 +124,11 @@ void RunTables::flush() {
   pending_steps_ = 0;
   last_flush_ns_ = now_ns();
   if (background_) {
-    writer_ = std::thread([this] { write(writing_); });
+    {
+      std::lock_guard<std::mutex> lock(writer_mutex_);
+      writer_busy_ = true;
+    }
+    writer_wake_.notify_one();
   } else {
     write(writing_);
     finish_batch();
@@ -136,7 +174,10 @@ void RunTables::write(Batch& batch) noexcept {
 }
 
 void RunTables::finish_batch() {
-  if (writer_.joinable()) writer_.join();
+  if (background_) {
+    std::unique_lock<std::mutex> lock(writer_mutex_);
+    writer_done_.wait(lock, [this] { return !writer_busy_; });
+  }
   if (!writing_in_flight_) return;
   writing_in_flight_ = false;
   if (writing_.csv_written) {

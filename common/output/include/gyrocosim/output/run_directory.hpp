@@ -7,6 +7,8 @@
 #include <map>
 #include <memory>
 #include <optional>
+#include <condition_variable>
+#include <mutex>
 #include <string>
 #include <thread>
 #include <vector>
@@ -53,10 +55,12 @@ class AlphaTracker {
 // rows not yet written are dropped, nothing more is written, and the error is rethrown.
 // alpha() and certificate() describe the CSVs' steps on disk.
 // Rows are kept as numbers until a flush formats and writes them. With `background`
-// (gyro-sim), a flush hands them to a writer thread and returns: the numbers' formatting,
-// the writes and run.h5's compression overlap the next steps' computation; a failure of
-// that flush is thrown by the next flush() or by close(). Without it (the logger, whose
-// progress reports say "on disk"), flush() returns once the rows are written.
+// (gyro-sim), one writer thread creates the files (run.h5's creation takes milliseconds)
+// and then writes each flush handed to it: the file creation, the numbers' formatting, the
+// writes and run.h5's compression overlap the steps' computation; a failure of either is
+// thrown by the next flush() or by close(). Without it (the logger, whose progress reports
+// say "on disk"), the constructor creates the files and flush() returns once the rows are
+// written.
 class RunTables {
  public:
   RunTables(const std::string& dir, const config::Scenario& scenario, std::int64_t flush_rows = 64,
@@ -99,6 +103,8 @@ class RunTables {
     std::exception_ptr error;  // the flush's WriteError
   };
   void row(std::size_t table, std::int64_t step, double t, std::initializer_list<double> values);
+  void open(const std::string& dir, const config::Scenario& scenario);  // creates the files
+  void writer_loop(const std::string& dir, const config::Scenario& scenario);  // the writer thread
   void write(Batch& batch) noexcept;  // on the writer thread or inline
   void finish_batch();                // waits for the writer; commits or rethrows
   std::string fail(std::size_t failed_csv);
@@ -108,7 +114,11 @@ class RunTables {
   std::int64_t flush_rows_;
   bool background_;
   Batch filling_, writing_;
-  bool writing_in_flight_ = false;  // writing_ holds a flush not yet finished
+  bool writing_in_flight_ = false;  // writing_ holds a flush not yet finished (or the files' creation)
+  // The writer thread's hand-over: writer_busy_ while it creates the files or writes writing_.
+  std::mutex writer_mutex_;
+  std::condition_variable writer_wake_, writer_done_;
+  bool writer_busy_ = false, writer_stop_ = false;
   std::thread writer_;
   int rows_in_step_ = 0;             // rows of the step being written
   std::int64_t pending_steps_ = 0;   // complete steps not yet flushed
