@@ -156,6 +156,10 @@ RunH5::RunH5(const std::string& path, const config::Scenario& scenario, const st
     // threshold each free gave the heap's top back to the kernel (brk, TLB flushes, page faults
     // on the next memset): the default flight took 8 s instead of 0.44 s.
     mallopt(M_TRIM_THRESHOLD, 1 << 20);
+    // That setting also fixes glibc's mmap threshold at 128 KB: each file open (reopen()'s
+    // metadata cache, ~300 KB, calloc'ed) and HDF5's larger buffers were mmapped, faulted in
+    // page by page and unmapped again (15% of the writer's time on the default flight).
+    mallopt(M_MMAP_THRESHOLD, 16 << 20);
   });
   quiet_this_thread();
   try {
