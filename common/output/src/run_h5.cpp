@@ -283,8 +283,8 @@ void RunH5::reopen() {
   rows_at_open_ = table_rows();
 }
 
-void RunH5::close(const std::string& status, const std::string& error) {
-  if (file_ < 0) return;
+void RunH5::end_swmr() {
+  if (file_ < 0 || !swmr_) return;
   quiet_this_thread();
   try {
     flush();
@@ -293,6 +293,17 @@ void RunH5::close(const std::string& status, const std::string& error) {
     // file. A failure here too leaves the file marked open (h5clear would be needed): abandoned.
     const Handle fapl{file_access(path_), H5Pclose};
     file_ = check(H5Fopen(path_.c_str(), H5F_ACC_RDWR, fapl.id), "H5Fopen", path_);
+    swmr_ = false;
+  } catch (const WriteError& e) {
+    throw WriteError(e.what() + abandon());
+  }
+}
+
+void RunH5::close(const std::string& status, const std::string& error) {
+  if (file_ < 0) return;
+  quiet_this_thread();
+  end_swmr();
+  try {
     set_string(file_, "status", status, path_);
     set_string(file_, "error", error, path_);
     const hid_t file = file_;

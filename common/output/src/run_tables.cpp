@@ -75,8 +75,17 @@ void RunTables::writer_loop(const std::string& dir, const config::Scenario& scen
     writer_wake_.wait(lock, [this] { return writer_busy_ || writer_stop_; });
     if (!writer_busy_) return;
     lock.unlock();
-    write(writing_);
+    if (writer_ending_h5_) {
+      try {
+        h5_->end_swmr();
+      } catch (...) {
+        h5_end_error_ = std::current_exception();
+      }
+    } else {
+      write(writing_);
+    }
     lock.lock();
+    writer_ending_h5_ = false;
   }
 }
 
@@ -155,6 +164,11 @@ void RunTables::write(Batch& batch) noexcept {
       throw WriteError(e.what() + fail(flushed));
     }
     batch.csv_written = csv_[0].has_value();
+    if (background_) {  // off the steps' path: close() then waits for little
+      for (auto& csv : csv_) {
+        if (csv) csv->start_writeback();
+      }
+    }
     try {
       if (h5_) h5_->flush();
     } catch (const WriteError& e) {
@@ -173,11 +187,14 @@ void RunTables::write(Batch& batch) noexcept {
   }
 }
 
+void RunTables::wait_for_writer() {
+  if (!background_) return;
+  std::unique_lock<std::mutex> lock(writer_mutex_);
+  writer_done_.wait(lock, [this] { return !writer_busy_; });
+}
+
 void RunTables::finish_batch() {
-  if (background_) {
-    std::unique_lock<std::mutex> lock(writer_mutex_);
-    writer_done_.wait(lock, [this] { return !writer_busy_; });
-  }
+  wait_for_writer();
   if (!writing_in_flight_) return;
   writing_in_flight_ = false;
   if (writing_.csv_written) {
@@ -232,6 +249,13 @@ void RunTables::close(std::string& status, std::string& error) {
       }
       flush();  // a run that failed otherwise keeps every step it computed
       finish_batch();
+      if (background_ && h5_) {  // run.h5's SWMR session ends on the writer while the CSVs are fsynced
+        {
+          std::lock_guard<std::mutex> lock(writer_mutex_);
+          writer_busy_ = writer_ending_h5_ = true;
+        }
+        writer_wake_.notify_one();
+      }
       for (auto& csv : csv_) {
         if (!csv) continue;
         try {
@@ -250,6 +274,7 @@ void RunTables::close(std::string& status, std::string& error) {
       error += std::string("; then: ") + e.what();
     }
   }
+  wait_for_writer();
   closed_ = true;
   for (auto& csv : csv_) {
     try {
@@ -259,6 +284,7 @@ void RunTables::close(std::string& status, std::string& error) {
   }
   if (h5_) {
     try {
+      if (h5_end_error_) std::rethrow_exception(h5_end_error_);
       h5_->close(status, error);
     } catch (const WriteError& e) {
       if (status == "completed") {

@@ -55,9 +55,10 @@ class AlphaTracker {
 // rows not yet written are dropped, nothing more is written, and the error is rethrown.
 // alpha() and certificate() describe the CSVs' steps on disk.
 // Rows are kept as numbers until a flush formats and writes them. With `background`
-// (gyro-sim), one writer thread creates the files (run.h5's creation takes milliseconds)
-// and then writes each flush handed to it: the file creation, the numbers' formatting, the
-// writes and run.h5's compression overlap the steps' computation; a failure of either is
+// (gyro-sim), one writer thread creates the files (run.h5's creation takes milliseconds),
+// writes each flush handed to it and, in close(), ends run.h5's SWMR session while the CSVs
+// are fsynced: the file creation, the numbers' formatting, the writes and run.h5's
+// compression overlap the steps' computation; a failure of either is
 // thrown by the next flush() or by close(). Without it (the logger, whose progress reports
 // say "on disk"), the constructor creates the files and flush() returns once the rows are
 // written.
@@ -106,6 +107,7 @@ class RunTables {
   void open(const std::string& dir, const config::Scenario& scenario);  // creates the files
   void writer_loop(const std::string& dir, const config::Scenario& scenario);  // the writer thread
   void write(Batch& batch) noexcept;  // on the writer thread or inline
+  void wait_for_writer();
   void finish_batch();                // waits for the writer; commits or rethrows
   std::string fail(std::size_t failed_csv);
   std::array<std::optional<CsvWriter>, 4> csv_;  // in the order of run_tables.cpp's kTables
@@ -119,6 +121,8 @@ class RunTables {
   std::mutex writer_mutex_;
   std::condition_variable writer_wake_, writer_done_;
   bool writer_busy_ = false, writer_stop_ = false;
+  bool writer_ending_h5_ = false;   // the writer's job is h5_->end_swmr(), not writing_
+  std::exception_ptr h5_end_error_;  // its failure, for close()
   std::thread writer_;
   int rows_in_step_ = 0;             // rows of the step being written
   std::int64_t pending_steps_ = 0;   // complete steps not yet flushed

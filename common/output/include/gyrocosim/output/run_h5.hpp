@@ -39,7 +39,12 @@ class RunH5 {
   void flush();
   // Drops the buffered rows (the CSVs could not take them: run.h5 must not hold more).
   void discard_pending();
-  // Flushes, closes, and writes status and error into the root's attributes.
+  // Flushes and ends the SWMR session (the file reopened for its status): close()'s slow
+  // part, which RunTables' writer thread runs while the CSVs are fsynced. Nothing can be
+  // appended after it. On a failure the file is abandoned (see abandon()).
+  void end_swmr();
+  // Flushes, closes (end_swmr() if not done), and writes status and error into the root's
+  // attributes.
   void close(const std::string& status, const std::string& error);
   // After a failed write of its own: closes and deletes the file. HDF5 may have written a
   // dataset's new extent without its data (rows of zeros or garbage), and the file cannot
@@ -60,6 +65,7 @@ class RunH5 {
 
   std::string path_;
   std::int64_t file_ = -1;  // hid_t (hdf5.h stays out of this header)
+  bool swmr_ = true;        // file_ is open for SWMR writing (until end_swmr())
   std::vector<Table> tables_;
   std::uint64_t rows_at_open_ = 0;  // rows of all tables when the file was last opened
 
