@@ -7,6 +7,9 @@ namespace gyrocosim::output {
 namespace {
 enum Table : std::size_t { kTruth, kMeasurements, kTorques, kVehicle, kTableCount };
 constexpr std::int64_t kMaxFlushDelayNs = 100'000'000;  // 100 ms: what a killed writer loses at most
+// Flushes handed to the writer thread and not yet written: the steps go on while it creates
+// the files (longer than the first flush's steps take) or catches up after a slow write.
+constexpr std::size_t kMaxQueued = 4;
 
 std::int64_t now_ns() {
   return std::chrono::duration_cast<std::chrono::nanoseconds>(std::chrono::steady_clock::now().time_since_epoch())
@@ -36,8 +39,6 @@ RunTables::RunTables(const std::string& dir, const config::Scenario& scenario, s
     open(dir, scenario);
     return;
   }
-  writing_in_flight_ = true;  // the files' creation: its error comes out of finish_batch()
-  writer_busy_ = true;
   writer_ = std::thread([this, dir, scenario] { writer_loop(dir, scenario); });
 }
 
@@ -63,29 +64,42 @@ void RunTables::open(const std::string& dir, const config::Scenario& scenario) {
 }
 
 void RunTables::writer_loop(const std::string& dir, const config::Scenario& scenario) {
+  std::exception_ptr open_error;
   try {
     open(dir, scenario);
   } catch (...) {
-    writing_.error = std::current_exception();
+    open_error = std::current_exception();
   }
+  bool failed = open_error != nullptr;  // then nothing more is written: the batches queued are dropped
   std::unique_lock<std::mutex> lock(writer_mutex_);
+  opened_ = true;
+  open_error_ = open_error;
   for (;;) {
-    writer_busy_ = false;
     writer_done_.notify_one();
-    writer_wake_.wait(lock, [this] { return writer_busy_ || writer_stop_; });
-    if (!writer_busy_) return;
-    lock.unlock();
-    if (writer_ending_h5_) {
+    writer_wake_.wait(lock, [this] { return written_ < queue_.size() || writer_ending_h5_ || writer_stop_; });
+    if (written_ < queue_.size()) {
+      Batch& batch = queue_[written_];  // stays in place: the main thread only appends and pops written ones
+      lock.unlock();
+      if (failed) {
+        clear(batch);
+      } else {
+        write(batch);
+        failed = batch.error != nullptr;
+      }
+      lock.lock();
+      ++written_;
+    } else if (writer_ending_h5_) {
+      lock.unlock();
       try {
         h5_->end_swmr();
       } catch (...) {
         h5_end_error_ = std::current_exception();
       }
+      lock.lock();
+      writer_ending_h5_ = false;
     } else {
-      write(writing_);
+      return;
     }
-    lock.lock();
-    writer_ending_h5_ = false;
   }
 }
 
@@ -124,24 +138,29 @@ void RunTables::vehicle(std::int64_t step, double t, const model::VehicleState& 
 void RunTables::flush() {
   // Only whole steps (the logger's idle hook runs between steps) and nothing after a failure.
   if (failed_ || closed_ || rows_in_step_ != 0 || pending_steps_ == 0) return;
-  finish_batch();  // the previous flush: committed, or its error thrown
+  collect(false);  // the flushes written meanwhile: committed, or the first error thrown
   filling_.last_step = written_step_;
   filling_.alpha = alpha_.stats();
   filling_.certificate = certificate_tracker_.certificate();
-  std::swap(filling_, writing_);  // filling_ gets the written batch's emptied vectors back
-  writing_in_flight_ = true;
   pending_steps_ = 0;
   last_flush_ns_ = now_ns();
-  if (background_) {
-    {
-      std::lock_guard<std::mutex> lock(writer_mutex_);
-      writer_busy_ = true;
-    }
-    writer_wake_.notify_one();
-  } else {
-    write(writing_);
-    finish_batch();
+  if (!background_) {
+    write(filling_);
+    commit(filling_);
+    return;
   }
+  collect(true, kMaxQueued - 1);  // room in the queue
+  Batch next;  // the emptied vectors of a batch written before, when there is one
+  if (!spare_.empty()) {
+    next = std::move(spare_.back());
+    spare_.pop_back();
+  }
+  {
+    std::lock_guard<std::mutex> lock(writer_mutex_);
+    queue_.push_back(std::move(filling_));
+  }
+  writer_wake_.notify_one();
+  filling_ = std::move(next);
 }
 
 void RunTables::write(Batch& batch) noexcept {
@@ -181,32 +200,53 @@ void RunTables::write(Batch& batch) noexcept {
   } catch (...) {
     batch.error = std::current_exception();
   }
+  clear(batch);
+}
+
+void RunTables::clear(Batch& batch) {
   for (Rows& rows : batch.rows) {
     rows.steps.clear();
     rows.values.clear();
   }
 }
 
-void RunTables::wait_for_writer() {
-  if (!background_) return;
-  std::unique_lock<std::mutex> lock(writer_mutex_);
-  writer_done_.wait(lock, [this] { return !writer_busy_; });
+void RunTables::collect(bool wait, std::size_t keep) {
+  std::exception_ptr error;
+  if (background_) {
+    std::unique_lock<std::mutex> lock(writer_mutex_);
+    if (wait) {
+      writer_done_.wait(lock, [&] { return queue_.size() - written_ <= keep && (opened_ || keep > 0); });
+    }
+    std::swap(error, open_error_);
+    for (; written_ > 0; --written_) {
+      Batch batch = std::move(queue_.front());
+      queue_.pop_front();
+      commit(batch, error);
+      spare_.push_back(std::move(batch));
+    }
+  }
+  if (error) {
+    failed_ = true;
+    std::rethrow_exception(error);
+  }
 }
 
-void RunTables::finish_batch() {
-  wait_for_writer();
-  if (!writing_in_flight_) return;
-  writing_in_flight_ = false;
-  if (writing_.csv_written) {
-    last_step_ = writing_.last_step;
-    alpha_on_disk_ = writing_.alpha;
-    certificate_ = writing_.certificate;
+void RunTables::commit(Batch& batch, std::exception_ptr& error) {
+  if (!error && batch.csv_written) {
+    last_step_ = batch.last_step;
+    alpha_on_disk_ = batch.alpha;
+    certificate_ = batch.certificate;
   }
-  writing_.csv_written = false;
-  if (writing_.error) {
+  batch.csv_written = false;
+  if (!error) error = batch.error;
+  batch.error = nullptr;
+}
+
+void RunTables::commit(Batch& batch) {
+  std::exception_ptr error;
+  commit(batch, error);
+  if (error) {
     failed_ = true;
-    std::exception_ptr error = writing_.error;
-    writing_.error = nullptr;
     std::rethrow_exception(error);
   }
 }
@@ -236,7 +276,7 @@ void RunTables::close(std::string& status, std::string& error) {
   if (closed_) return;
   const bool completed = status == "completed";
   try {
-    finish_batch();
+    collect(true);
     if (!failed_) {
       if (rows_in_step_ != 0) {
         if (completed) throw std::logic_error("RunTables: a completed run closed in the middle of a step");
@@ -248,11 +288,11 @@ void RunTables::close(std::string& status, std::string& error) {
         pending_steps_ = 0;
       }
       flush();  // a run that failed otherwise keeps every step it computed
-      finish_batch();
+      collect(true);
       if (background_ && h5_) {  // run.h5's SWMR session ends on the writer while the CSVs are fsynced
         {
           std::lock_guard<std::mutex> lock(writer_mutex_);
-          writer_busy_ = writer_ending_h5_ = true;
+          writer_ending_h5_ = true;
         }
         writer_wake_.notify_one();
       }
@@ -274,7 +314,10 @@ void RunTables::close(std::string& status, std::string& error) {
       error += std::string("; then: ") + e.what();
     }
   }
-  wait_for_writer();
+  if (background_) {  // the SWMR session's end, and what a failure left queued
+    std::unique_lock<std::mutex> lock(writer_mutex_);
+    writer_done_.wait(lock, [this] { return opened_ && written_ == queue_.size() && !writer_ending_h5_; });
+  }
   closed_ = true;
   for (auto& csv : csv_) {
     try {

@@ -4,6 +4,7 @@
 #include <array>
 #include <exception>
 #include <cstdint>
+#include <deque>
 #include <map>
 #include <memory>
 #include <optional>
@@ -107,21 +108,32 @@ class RunTables {
   void open(const std::string& dir, const config::Scenario& scenario);  // creates the files
   void writer_loop(const std::string& dir, const config::Scenario& scenario);  // the writer thread
   void write(Batch& batch) noexcept;  // on the writer thread or inline
-  void wait_for_writer();
-  void finish_batch();                // waits for the writer; commits or rethrows
+  void clear(Batch& batch);
+  // Commits the flushes the writer has written, in order (with `wait`, once at most `keep`
+  // remain to write; keep = 0: and the files' creation is done); throws the first error
+  // (failed_ then).
+  void collect(bool wait, std::size_t keep = 0);
+  void commit(Batch& batch, std::exception_ptr& error);  // error: the first one so far
+  void commit(Batch& batch);                              // inline: throws its error
   std::string fail(std::size_t failed_csv);
   std::array<std::optional<CsvWriter>, 4> csv_;  // in the order of run_tables.cpp's kTables
   std::array<std::size_t, 4> columns_{};         // values per row (t included)
   std::unique_ptr<RunH5> h5_;
   std::int64_t flush_rows_;
   bool background_;
-  Batch filling_, writing_;
-  bool writing_in_flight_ = false;  // writing_ holds a flush not yet finished (or the files' creation)
-  // The writer thread's hand-over: writer_busy_ while it creates the files or writes writing_.
+  Batch filling_;
+  std::vector<Batch> spare_;  // written batches, emptied: their vectors' room is reused
+  // The writer thread's hand-over (under writer_mutex_): queue_ holds the flushes handed
+  // over, oldest first, of which the first written_ are written (the next one is being
+  // written; a deque keeps it in place while more are appended).
   std::mutex writer_mutex_;
   std::condition_variable writer_wake_, writer_done_;
-  bool writer_busy_ = false, writer_stop_ = false;
-  bool writer_ending_h5_ = false;   // the writer's job is h5_->end_swmr(), not writing_
+  std::deque<Batch> queue_;
+  std::size_t written_ = 0;
+  bool opened_ = false;              // the writer has created the files (or failed to)
+  std::exception_ptr open_error_;    // ... that failure, until collect() throws it
+  bool writer_stop_ = false;
+  bool writer_ending_h5_ = false;    // a job for the writer: h5_->end_swmr()
   std::exception_ptr h5_end_error_;  // its failure, for close()
   std::thread writer_;
   int rows_in_step_ = 0;             // rows of the step being written
