@@ -7,9 +7,13 @@
 namespace gyrocosim::model {
 
 FrameRates frame_rates(const EarthParams& earth, double lat, double vn, double ve) {
+  return frame_rates(earth, std::sin(lat), std::cos(lat), std::tan(lat), vn, ve);
+}
+
+FrameRates frame_rates(const EarthParams& earth, double sin_lat, double cos_lat, double tan_lat, double vn, double ve) {
   const double u = earth.rotation_rate;
   const double r = earth.radius;
-  return FrameRates{-vn / r, u * std::cos(lat) + ve / r, u * std::sin(lat) + (ve / r) * std::tan(lat)};
+  return FrameRates{-vn / r, u * cos_lat + ve / r, u * sin_lat + (ve / r) * tan_lat};
 }
 
 double lat_rate(const EarthParams& earth, double vn) { return vn / earth.radius; }

@@ -51,12 +51,11 @@ void require_finite_rates(const GyroRates& r) {
 }
 
 // Returns cos(beta) after checking both shared guards.
-double guarded_cos_beta(double beta, double lat, const SingularityGuard& guard) {
+double guarded_cos_beta(double beta, double cos_lat, const SingularityGuard& guard) {
   const double cos_beta = std::cos(beta);
   if (!(std::fabs(cos_beta) >= guard.min_cos_beta)) {
     throw_singular("|cos(beta)|", std::fabs(cos_beta), "min_cos_beta", guard.min_cos_beta);
   }
-  const double cos_lat = std::cos(lat);
   if (!(cos_lat >= guard.min_cos_lat)) {
     throw_singular("cos(lat)", cos_lat, "min_cos_lat", guard.min_cos_lat);
   }
@@ -69,7 +68,8 @@ GyroRates two_rotor_rates(const GyroParams& gyro, const EarthParams& earth, cons
                           double lat, double vn, double ve, const Torques& m,
                           const SingularityGuard& guard) {
   require_finite_inputs(x, lat, vn, ve, m);
-  const double cb = guarded_cos_beta(x.beta, lat, guard);
+  const double sin_lat = std::sin(lat), cos_lat = std::cos(lat);
+  const double cb = guarded_cos_beta(x.beta, cos_lat, guard);
   const double sb = std::sin(x.beta);
   const double half_angle = gyro.epsilon - x.delta;
   const double sin_ed = std::sin(half_angle);
@@ -84,7 +84,7 @@ GyroRates two_rotor_rates(const GyroParams& gyro, const EarthParams& earth, cons
   }
   const double h_star = 2.0 * gyro.B * cos_ed;
   const double xi_star = 2.0 * gyro.B * sin_ed;
-  const FrameRates u = frame_rates(earth, lat, vn, ve);
+  const FrameRates u = frame_rates(earth, sin_lat, cos_lat, std::tan(lat), vn, ve);
   const double ca = std::cos(x.alpha);
   const double sa = std::sin(x.alpha);
 
@@ -106,13 +106,14 @@ GyroRates single_rotor_rates(const GyroParams& gyro, const EarthParams& earth, c
                              double lat, double vn, double ve, const Torques& m,
                              const SingularityGuard& guard) {
   require_finite_inputs(x, lat, vn, ve, m);
-  const double cb = guarded_cos_beta(x.beta, lat, guard);
+  const double sin_lat = std::sin(lat), cos_lat = std::cos(lat);
+  const double cb = guarded_cos_beta(x.beta, cos_lat, guard);
   const double sb = std::sin(x.beta);
   // Section 3: eps = 0, so H* = H = 2B and [H*]' = 0; gyro.epsilon, gamma, delta, M_z and
   // M_y1 take no part.
   const double h = 2.0 * gyro.B;
   if (!(h > 0.0)) throw_singular("H = 2B", h, "0", 0.0);
-  const FrameRates u = frame_rates(earth, lat, vn, ve);
+  const FrameRates u = frame_rates(earth, sin_lat, cos_lat, std::tan(lat), vn, ve);
   const double ca = std::cos(x.alpha);
   const double sa = std::sin(x.alpha);
 
