@@ -114,15 +114,18 @@ SummaryFile::SummaryFile(const std::string& dir, const config::Scenario& scenari
   fd_ = ::open(tmp_.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
   if (fd_ < 0) throw WriteError(tmp_ + ": cannot create (the space of summary.json): " + errno_text());
   RunSummary empty;
-  const std::string reserve(summary_json(scenario, empty).size() + kSummaryMargin, ' ');
-  // fsync: a file system with delayed allocation allocates the blocks now, not at write-back.
-  if (!write_at(fd_, reserve, 0) || ::fsync(fd_) != 0) {
+  const std::size_t size = summary_json(scenario, empty).size() + kSummaryMargin;
+  // fallocate allocates the blocks at once, without the fsync (a journal commit: 1-2 ms, far
+  // more while other writers are busy) that the written reservation needs where it is not
+  // supported: a file system with delayed allocation allocates written blocks at write-back.
+  bool ok = ::fallocate(fd_, 0, 0, static_cast<off_t>(size)) == 0;
+  if (!ok && errno == EOPNOTSUPP) ok = write_at(fd_, std::string(size, ' '), 0) && ::fsync(fd_) == 0;
+  if (!ok) {
     const std::string why = errno_text();
     ::close(fd_);
     fd_ = -1;
     ::unlink(tmp_.c_str());
-    throw WriteError(tmp_ + ": cannot reserve the space of summary.json (" + std::to_string(reserve.size()) +
-                     " bytes): " + why);
+    throw WriteError(tmp_ + ": cannot reserve the space of summary.json (" + std::to_string(size) + " bytes): " + why);
   }
 }
 
