@@ -35,6 +35,7 @@ RunTables::RunTables(const std::string& dir, const config::Scenario& scenario, s
     : flush_rows_(flush_rows), background_(background), last_flush_ns_(now_ns()), certificate_tracker_(scenario),
       alpha_on_disk_(alpha_.stats()), certificate_(certificate_tracker_.certificate()) {
   for (std::size_t i = 0; i < tables().size(); ++i) columns_[i] = tables()[i].columns.size() - 1;
+  reserve(filling_);
   if (!background_) {
     open(dir, scenario);
     return;
@@ -151,7 +152,9 @@ void RunTables::flush() {
   }
   collect(true, kMaxQueued - 1);  // room in the queue
   Batch next;  // the emptied vectors of a batch written before, when there is one
-  if (!spare_.empty()) {
+  if (spare_.empty()) {
+    reserve(next);
+  } else {
     next = std::move(spare_.back());
     spare_.pop_back();
   }
@@ -201,6 +204,15 @@ void RunTables::write(Batch& batch) noexcept {
     batch.error = std::current_exception();
   }
   clear(batch);
+}
+
+// A flush's room at once: no vector grows (copies, page faults) while the steps run.
+void RunTables::reserve(Batch& batch) const {
+  const auto rows = static_cast<std::size_t>(flush_rows_);
+  for (std::size_t i = 0; i < kTableCount; ++i) {
+    batch.rows[i].steps.reserve(rows);
+    batch.rows[i].values.reserve(rows * columns_[i]);
+  }
 }
 
 void RunTables::clear(Batch& batch) {

@@ -108,6 +108,7 @@ class RunTables {
   void open(const std::string& dir, const config::Scenario& scenario);  // creates the files
   void writer_loop(const std::string& dir, const config::Scenario& scenario);  // the writer thread
   void write(Batch& batch) noexcept;  // on the writer thread or inline
+  void reserve(Batch& batch) const;
   void clear(Batch& batch);
   // Commits the flushes the writer has written, in order (with `wait`, once at most `keep`
   // remain to write; keep = 0: and the files' creation is done); throws the first error
