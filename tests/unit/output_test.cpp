@@ -88,8 +88,9 @@ TEST(Csv, FlushedRowsAreOnDiskBeforeClose) {
 
 // A write that fails part-way (here: RLIMIT_FSIZE, a short write then EFBIG, as ENOSPC does
 // on a full disk) leaves every table at the same last complete row, and says which file.
-// background: gyro-sim's writer thread (the error comes from a later flush or from close).
-void fill_until_the_limit(bool background) {
+// background: gyro-sim's writer thread (the error comes from a later flush or from close);
+// flush_rows above 256: the rows go to it in parts before each flush (RunTables' hand-over).
+void fill_until_the_limit(bool background, std::int64_t flush_rows = 7, rlim_t file_limit = 10000) {
   const fs::path dir = temp_dir();
   const auto old_handler = std::signal(SIGXFSZ, SIG_IGN);
   rlimit old_limit{};
@@ -99,9 +100,9 @@ void fill_until_the_limit(bool background) {
   {
     gyrocosim::config::Scenario csv_only;
     csv_only.output.hdf5 = false;  // run.h5 has tests of its own (tests/disk)
-    gyrocosim::output::RunTables tables(dir.string(), csv_only, 7, background);
+    gyrocosim::output::RunTables tables(dir.string(), csv_only, flush_rows, background);
     rlimit limit = old_limit;
-    limit.rlim_cur = 10000;  // vehicle.csv's rows are the longest: it reaches the limit first
+    limit.rlim_cur = file_limit;  // vehicle.csv's rows are the longest: it reaches the limit first
     ASSERT_EQ(setrlimit(RLIMIT_FSIZE, &limit), 0);
     try {
       for (int k = 0; k < 1000; ++k) {
@@ -114,9 +115,9 @@ void fill_until_the_limit(bool background) {
     } catch (const gyrocosim::output::WriteError& e) {
       error = e.what();
     }
-    ASSERT_EQ(setrlimit(RLIMIT_FSIZE, &old_limit), 0);
     std::string status = error.empty() ? "completed" : "failed", why = error;
-    tables.close(status, why);
+    tables.close(status, why);  // under the limit too: the writer thread may not have written yet
+    ASSERT_EQ(setrlimit(RLIMIT_FSIZE, &old_limit), 0);
     EXPECT_EQ(status, "failed");
     if (error.empty()) error = why;  // the writer thread's last flush failed: close() says so
     last_step = tables.last_step();
@@ -124,20 +125,23 @@ void fill_until_the_limit(bool background) {
   std::signal(SIGXFSZ, old_handler);
   EXPECT_NE(error.find("vehicle.csv: write failed: File too large"), std::string::npos) << error;
   EXPECT_GT(last_step, 0);
-  EXPECT_EQ((last_step + 1) % 7, 0) << "the step of the last flush";
+  EXPECT_EQ((last_step + 1) % flush_rows, 0) << "the step of the last flush";
   for (const char* table : {"truth", "measurements", "torques", "vehicle"}) {
     const std::string text = read_all(dir / (std::string(table) + ".csv"));
     ASSERT_FALSE(text.empty());
     EXPECT_EQ(text.back(), '\n') << table;
     const std::size_t last_row = text.rfind('\n', text.size() - 2) + 1;
     EXPECT_EQ(std::stoll(text.substr(last_row)), last_step) << table;
-    EXPECT_LE(text.size(), 10000u);
+    EXPECT_LE(text.size(), file_limit);
   }
   fs::remove_all(dir);
 }
 
 TEST(Csv, AFailedWriteLeavesEveryTableAtTheSameCompleteStep) { fill_until_the_limit(false); }
 TEST(Csv, AFailedBackgroundWriteLeavesEveryTableAtTheSameCompleteStep) { fill_until_the_limit(true); }
+TEST(Csv, AFailedBackgroundWriteOfRowsHandedOverInPartsLeavesEveryTableAtTheSameCompleteStep) {
+  fill_until_the_limit(true, 300, 100000);  // two flushes of 300 rows fit, the third does not
+}
 
 // summary.json's space is reserved when the run starts: written in place at the end,
 // renamed over summary.json, nothing else left.

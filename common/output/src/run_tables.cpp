@@ -1,3 +1,4 @@
+#include <algorithm>
 #include <chrono>
 
 #include "gyrocosim/output/run_directory.hpp"
@@ -7,9 +8,12 @@ namespace gyrocosim::output {
 namespace {
 enum Table : std::size_t { kTruth, kMeasurements, kTorques, kVehicle, kTableCount };
 constexpr std::int64_t kMaxFlushDelayNs = 100'000'000;  // 100 ms: what a killed writer loses at most
-// Flushes handed to the writer thread and not yet written: the steps go on while it creates
-// the files (longer than the first flush's steps take) or catches up after a slow write.
-constexpr std::size_t kMaxQueued = 4;
+// With a writer thread, the rows go to it every 256 steps, to be formatted while the steps
+// go on, and a flush hands over only the last ones (close() waits for 256 steps' formatting,
+// not 1024). Up to 16 hand-overs (4096 steps) wait for it: the steps go on while it creates
+// the files (longer than the first 1024 steps take) or catches up after a slow write.
+constexpr std::int64_t kHandOverSteps = 256;
+constexpr std::size_t kMaxQueued = 16;
 
 std::int64_t now_ns() {
   return std::chrono::duration_cast<std::chrono::nanoseconds>(std::chrono::steady_clock::now().time_since_epoch())
@@ -115,7 +119,12 @@ void RunTables::row(std::size_t table, std::int64_t step, double t, std::initial
   // The step is complete in every table.
   rows_in_step_ = 0;
   written_step_ = step;
-  if (++pending_steps_ >= flush_rows_ || now_ns() - last_flush_ns_ >= kMaxFlushDelayNs) flush();
+  ++filling_steps_;
+  if (++pending_steps_ >= flush_rows_ || now_ns() - last_flush_ns_ >= kMaxFlushDelayNs) {
+    flush();
+  } else if (background_ && filling_steps_ >= kHandOverSteps) {
+    hand_over(false);
+  }
 }
 
 void RunTables::truth(std::int64_t step, double t, const model::GyroAngles& x) {
@@ -148,9 +157,15 @@ void RunTables::flush() {
   if (!background_) {
     write(filling_);
     commit(filling_);
+    filling_steps_ = 0;
     return;
   }
+  hand_over(true);
+}
+
+void RunTables::hand_over(bool flush) {
   collect(true, kMaxQueued - 1);  // room in the queue
+  filling_.flush = flush;
   Batch next;  // the emptied vectors of a batch written before, when there is one
   if (spare_.empty()) {
     reserve(next);
@@ -164,6 +179,7 @@ void RunTables::flush() {
   }
   writer_wake_.notify_one();
   filling_ = std::move(next);
+  filling_steps_ = 0;
 }
 
 void RunTables::write(Batch& batch) noexcept {
@@ -176,6 +192,10 @@ void RunTables::write(Batch& batch) noexcept {
         if (csv_[i]) csv_[i]->write_row(rows.steps[r], v[0], v + 1, columns - 1);
         if (h5_) h5_->append(i, rows.steps[r], v[0], v + 1, columns - 1);
       }
+    }
+    if (!batch.flush) {  // formatted and buffered only: the flush that follows writes them
+      clear(batch);
+      return;
     }
     std::size_t flushed = 0;
     try {
@@ -208,7 +228,7 @@ void RunTables::write(Batch& batch) noexcept {
 
 // A flush's room at once: no vector grows (copies, page faults) while the steps run.
 void RunTables::reserve(Batch& batch) const {
-  const auto rows = static_cast<std::size_t>(flush_rows_);
+  const auto rows = static_cast<std::size_t>(background_ ? std::min(flush_rows_, kHandOverSteps) : flush_rows_);
   for (std::size_t i = 0; i < kTableCount; ++i) {
     batch.rows[i].steps.reserve(rows);
     batch.rows[i].values.reserve(rows * columns_[i]);
@@ -292,12 +312,16 @@ void RunTables::close(std::string& status, std::string& error) {
     if (!failed_) {
       if (rows_in_step_ != 0) {
         if (completed) throw std::logic_error("RunTables: a completed run closed in the middle of a step");
-        for (Rows& rows : filling_.rows) {  // not expected (every caller writes a step's rows at once): whole steps only
-          rows.steps.clear();
-          rows.values.clear();
+        // Not expected (every caller writes a step's rows at once): the partial step's rows
+        // go, the whole steps before it stay.
+        for (std::size_t i = 0; i < kTableCount; ++i) {
+          Rows& rows = filling_.rows[i];
+          while (!rows.steps.empty() && rows.steps.back() > written_step_) {
+            rows.steps.pop_back();
+            rows.values.resize(rows.values.size() - columns_[i]);
+          }
         }
         rows_in_step_ = 0;
-        pending_steps_ = 0;
       }
       flush();  // a run that failed otherwise keeps every step it computed
       collect(true);

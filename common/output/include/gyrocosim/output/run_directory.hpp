@@ -101,6 +101,7 @@ class RunTables {
     std::int64_t last_step = -1;
     AlphaStats alpha;
     stability::Certificate certificate;
+    bool flush = true;         // false: rows only handed over, to be formatted (background)
     bool csv_written = false;  // the CSVs took it (so last_step and the rest hold)
     std::exception_ptr error;  // the flush's WriteError
   };
@@ -108,6 +109,7 @@ class RunTables {
   void open(const std::string& dir, const config::Scenario& scenario);  // creates the files
   void writer_loop(const std::string& dir, const config::Scenario& scenario);  // the writer thread
   void write(Batch& batch) noexcept;  // on the writer thread or inline
+  void hand_over(bool flush);  // filling_ to the writer thread
   void reserve(Batch& batch) const;
   void clear(Batch& batch);
   // Commits the flushes the writer has written, in order (with `wait`, once at most `keep`
@@ -139,6 +141,7 @@ class RunTables {
   std::thread writer_;
   int rows_in_step_ = 0;             // rows of the step being written
   std::int64_t pending_steps_ = 0;   // complete steps not yet flushed
+  std::int64_t filling_steps_ = 0;   // ... of which in filling_ (the others handed over)
   std::int64_t written_step_ = -1;   // the last complete step given
   std::int64_t last_step_ = -1;      // the last step flushed everywhere
   std::int64_t last_flush_ns_ = 0;
