@@ -26,7 +26,6 @@ static_assert(std::is_same_v<hid_t, std::int64_t>, "run_h5.hpp keeps hid_t as st
 // 32 rows: 0.49 against 0.27 CPU-s; the CSVs alone 0.09). 1024 rows: 2.5 MB for that flight's
 // 9001 rows (the CSVs: 3.4 MB; 64-row chunks, all compressed, 1.9 MB).
 constexpr hsize_t kChunkRows = 1024;
-constexpr std::uint64_t kReopenRows = 16384;  // all tables together: 4096 steps (reopen())
 
 // HDF5's innermost reason; a failed write's (several lines: time, descriptor, buffer...)
 // cut to its first words and the system's message, "file write failed: No space left on device".
@@ -145,8 +144,9 @@ void write_column(hid_t dataset, hsize_t from, hsize_t count, hid_t memory_type,
 }
 }  // namespace
 
-RunH5::RunH5(const std::string& path, const config::Scenario& scenario, const std::vector<TableSpec>& tables)
-    : path_(path) {
+RunH5::RunH5(const std::string& path, const config::Scenario& scenario, const std::vector<TableSpec>& tables,
+             std::uint64_t reopen_rows)
+    : path_(path), reopen_rows_(reopen_rows) {
   static std::once_flag quiet;
   std::call_once(quiet, [] {
     // HDF5 1.10 keeps a file whose H5Fclose failed (a full disk) and crashes closing it
@@ -246,7 +246,7 @@ void RunH5::flush() {
     table.written += count;
   }
   check(H5Fflush(file_, H5F_SCOPE_LOCAL), "H5Fflush", path_);
-  if (table_rows() - rows_at_open_ >= kReopenRows) reopen();
+  if (table_rows() - rows_at_open_ >= reopen_rows_) reopen();
 }
 
 void RunH5::close_file() {
@@ -268,7 +268,7 @@ std::uint64_t RunH5::table_rows() const {
 // HDF5 1.10 keeps the metadata of a file written in SWMR mode in its cache until the file is
 // closed (its flush dependencies pin it): memory grew by about 180 bytes per row (soak.one_hour:
 // the logger +5.9 MB in 36,000 steps). Closing and opening the file again for SWMR writing
-// every kReopenRows rows bounds it; readers keep reading across it.
+// every reopen_rows rows bounds it; readers keep reading across it.
 void RunH5::reopen() {
   close_file();
   const Handle fapl{file_access(path_), H5Pclose};

@@ -65,7 +65,10 @@ void RunTables::open(const std::string& dir, const config::Scenario& scenario) {
       csv_[i].emplace(dir + "/" + tables()[i].name + ".csv", header);
     }
   }
-  if (scenario.output.hdf5) h5_ = std::make_unique<RunH5>(dir + "/run.h5", scenario, tables());
+  // gyro-sim (background) trades memory for time: at most ~12 MB more, no reopening of the
+  // default flight's file (two otherwise, on the writer's path).
+  const std::uint64_t reopen_rows = background_ ? 4 * RunH5::kReopenRows : RunH5::kReopenRows;
+  if (scenario.output.hdf5) h5_ = std::make_unique<RunH5>(dir + "/run.h5", scenario, tables(), reopen_rows);
 }
 
 void RunTables::writer_loop(const std::string& dir, const config::Scenario& scenario) {

@@ -27,7 +27,11 @@ struct TableSpec {
 
 class RunH5 {
  public:
-  RunH5(const std::string& path, const config::Scenario& scenario, const std::vector<TableSpec>& tables);
+  // reopen_rows: all tables' rows between two reopenings for SWMR writing, which bound the
+  // memory HDF5 holds (~180 bytes a row) and take a millisecond or two each (reopen()).
+  static constexpr std::uint64_t kReopenRows = 16384;  // 4096 steps: the logger's soak bound
+  RunH5(const std::string& path, const config::Scenario& scenario, const std::vector<TableSpec>& tables,
+        std::uint64_t reopen_rows = kReopenRows);
   ~RunH5();  // closes without a flush or a status (a writer that never reached close() leaves "running")
   RunH5(const RunH5&) = delete;
   RunH5& operator=(const RunH5&) = delete;
@@ -66,6 +70,7 @@ class RunH5 {
   std::string path_;
   std::int64_t file_ = -1;  // hid_t (hdf5.h stays out of this header)
   bool swmr_ = true;        // file_ is open for SWMR writing (until end_swmr())
+  std::uint64_t reopen_rows_;
   std::vector<Table> tables_;
   std::uint64_t rows_at_open_ = 0;  // rows of all tables when the file was last opened
 
