@@ -3,7 +3,6 @@
 #include <fcntl.h>
 #include <unistd.h>
 
-#include <algorithm>
 #include <cerrno>
 #include <charconv>
 #include <cstring>
@@ -97,21 +96,12 @@ void CsvWriter::flush() {
   pending_rows_ = 0;
 }
 
-void CsvWriter::start_writeback() {
-  if (fd_ < 0 || size_ <= writeback_from_) return;
-  // Its failure is only a lost head start: fsync reports any error of the write-back.
-  (void)::sync_file_range(fd_, static_cast<off_t>(writeback_from_), static_cast<off_t>(size_ - writeback_from_),
-                          SYNC_FILE_RANGE_WRITE);
-  writeback_from_ = size_;
-}
-
 void CsvWriter::undo_last_flush() {
   discard_pending();
   if (fd_ < 0 || size_ == size_before_) return;
   truncate_to(size_before_, "rolled back with the other tables");
   size_ = size_before_;
   rows_ = rows_before_;
-  writeback_from_ = std::min(writeback_from_, size_);
 }
 
 void CsvWriter::discard_pending() {

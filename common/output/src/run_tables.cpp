@@ -209,11 +209,6 @@ void RunTables::write(Batch& batch) noexcept {
       throw WriteError(e.what() + fail(flushed));
     }
     batch.csv_written = csv_[0].has_value();
-    if (background_) {  // off the steps' path: close() then waits for little
-      for (auto& csv : csv_) {
-        if (csv) csv->start_writeback();
-      }
-    }
     try {
       if (h5_) h5_->flush();
     } catch (const WriteError& e) {
@@ -335,6 +330,9 @@ void RunTables::close(std::string& status, std::string& error) {
         }
         writer_wake_.notify_one();
       }
+      // The write-back is not started earlier (sync_file_range after each flush: these fsyncs
+      // 3 ms instead of 6-15): ext4 drops the delayed-allocation pages whose write-back a file
+      // system error interrupts, and a table would then end in zeros (disk.readonly_sim).
       for (auto& csv : csv_) {
         if (!csv) continue;
         try {

@@ -39,10 +39,6 @@ class CsvWriter {
   void undo_last_flush();
   // Drops what is buffered and not flushed (the run failed: nothing more is written).
   void discard_pending();
-  // Starts the kernel's write-back of the rows flushed since the last call, without waiting
-  // for it, so that close()'s fsync finds little left to write (a write-back error is still
-  // reported there).
-  void start_writeback();
   // Flushes, fsyncs and closes (fsync reports a write-back error, e.g. EIO, as WriteError).
   void close();
   std::int64_t rows() const { return rows_; }  // rows on disk
@@ -56,7 +52,6 @@ class CsvWriter {
   std::int64_t rows_before_ = 0;   // ... before the last successful flush
   std::uint64_t size_ = 0;         // the file's size: the end of its last complete row
   std::uint64_t size_before_ = 0;  // ... before the last successful flush
-  std::uint64_t writeback_from_ = 0;  // where start_writeback() starts next
   int fd_ = -1;
   std::string pending_;
   std::int64_t pending_rows_ = 0;

@@ -57,12 +57,12 @@ class AlphaTracker {
 // alpha() and certificate() describe the CSVs' steps on disk.
 // Rows are kept as numbers until a flush formats and writes them. With `background`
 // (gyro-sim), one writer thread creates the files (run.h5's creation takes milliseconds),
-// writes each flush handed to it and, in close(), ends run.h5's SWMR session while the CSVs
-// are fsynced: the file creation, the numbers' formatting, the writes and run.h5's
-// compression overlap the steps' computation; a failure of either is
-// thrown by the next flush() or by close(). Without it (the logger, whose progress reports
-// say "on disk"), the constructor creates the files and flush() returns once the rows are
-// written.
+// formats the rows handed to it in parts (queued, run_tables.cpp), writes them at each
+// flush and, in close(), ends run.h5's SWMR session while the CSVs are fsynced: the file
+// creation, the numbers' formatting, the writes and run.h5's compression overlap the steps'
+// computation; a failure of any is thrown by a later flush() or hand-over, or by close().
+// Without it (the logger, whose progress reports say "on disk"), the constructor creates
+// the files and flush() returns once the rows are written.
 class RunTables {
  public:
   RunTables(const std::string& dir, const config::Scenario& scenario, std::int64_t flush_rows = 64,
