@@ -96,6 +96,11 @@ void CsvWriter::flush() {
   pending_rows_ = 0;
 }
 
+void CsvWriter::start_writeback() {
+  // Its failure is only a lost head start: the fsync reports any error of the write-back.
+  if (fd_ >= 0) (void)::sync_file_range(fd_, 0, 0, SYNC_FILE_RANGE_WRITE);
+}
+
 void CsvWriter::undo_last_flush() {
   discard_pending();
   if (fd_ < 0 || size_ == size_before_) return;

@@ -39,6 +39,9 @@ class CsvWriter {
   void undo_last_flush();
   // Drops what is buffered and not flushed (the run failed: nothing more is written).
   void discard_pending();
+  // Starts the kernel's write-back of the whole file without waiting for it (close() then
+  // waits for it): the tables' write-backs run together, not one fsync after the other.
+  void start_writeback();
   // Flushes, fsyncs and closes (fsync reports a write-back error, e.g. EIO, as WriteError).
   void close();
   std::int64_t rows() const { return rows_; }  // rows on disk
