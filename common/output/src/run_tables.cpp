@@ -169,6 +169,7 @@ void RunTables::flush() {
 void RunTables::hand_over(bool flush) {
   collect(true, kMaxQueued - 1);  // room in the queue
   filling_.flush = flush;
+  filling_.last = closing_;
   Batch next;  // the emptied vectors of a batch written before, when there is one
   if (spare_.empty()) {
     reserve(next);
@@ -209,6 +210,11 @@ void RunTables::write(Batch& batch) noexcept {
       throw WriteError(e.what() + fail(flushed));
     }
     batch.csv_written = csv_[0].has_value();
+    if (batch.last) {  // close()'s fsyncs then wait for less (they start it too)
+      for (auto& csv : csv_) {
+        if (csv) csv->start_writeback();
+      }
+    }
     try {
       if (h5_) h5_->flush();
     } catch (const WriteError& e) {
@@ -321,6 +327,7 @@ void RunTables::close(std::string& status, std::string& error) {
         }
         rows_in_step_ = 0;
       }
+      closing_ = true;
       flush();  // a run that failed otherwise keeps every step it computed
       collect(true);
       if (background_ && h5_) {  // run.h5's SWMR session ends on the writer while the CSVs are fsynced

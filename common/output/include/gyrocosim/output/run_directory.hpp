@@ -102,6 +102,7 @@ class RunTables {
     AlphaStats alpha;
     stability::Certificate certificate;
     bool flush = true;         // false: rows only handed over, to be formatted (background)
+    bool last = false;         // close()'s flush: the CSVs' write-back may start at once
     bool csv_written = false;  // the CSVs took it (so last_step and the rest hold)
     std::exception_ptr error;  // the flush's WriteError
   };
@@ -147,6 +148,7 @@ class RunTables {
   std::int64_t last_flush_ns_ = 0;
   bool failed_ = false;              // a write failed: nothing more is written
   bool closed_ = false;
+  bool closing_ = false;             // close() has begun: its flush is the last
   AlphaTracker alpha_;
   stability::CertificateTracker certificate_tracker_;
   AlphaStats alpha_on_disk_;
