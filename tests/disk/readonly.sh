@@ -5,7 +5,8 @@
 # the file system read-only under the running program (emergency_ro), as after an I/O error.
 # Then: gyro-sim fails (exit 1) and says first which table could not be written and why
 # (EROFS) and that summary.json could not be written either; every table ends at a complete
-# row, all four at the same step, a prefix of the reference run's.
+# row, a prefix of the reference run's, all four at the step the message names (but those it
+# says it could not cut back: see below).
 # Needs root, loop devices and ext4; exits 77, saying so, only where they are missing.
 work="$3"
 mountpoint -q "$work/mnt" 2> /dev/null && umount "$work/mnt"  # left by a killed earlier run: ours
@@ -50,12 +51,29 @@ echo "gyro-sim says: $first"
 [[ "$first" == *"summary.json.tmp: cannot write the summary: Read-only file system"* ]] ||
   fail "the message does not say that summary.json could not be written: $first"
 [ ! -e "$out/summary.json" ] || fail "summary.json was written on a read-only file system?"
-python3 "$TESTS/verify_tables.py" "$out" "$WORK/reference" || fail "the tables are not valid (see above)"
-last=""
+# Where the kernel refused to cut a table back (a flush written, or half written, before the
+# file system went read-only), gyro-sim says so, naming the table: it may end in part of a row
+# or one flush beyond the others. Every other table ends at the step the message names.
+last="$(sed -n 's/.*run failed (the tables end at step \([0-9]*\)).*/\1/p' <<< "$first")"
+[ -n "$last" ] || fail "the message does not say at which step the tables end: $first"
+mapfile -t torn < <(python3 - "$first" "$out" <<'PY'
+import re, sys
+message, out = sys.argv[1], sys.argv[2]
+for t in ("truth", "measurements", "torques", "vehicle"):
+    if re.search(re.escape(f"{out}/{t}.csv: ") + r"[^;]*; truncating it back[^;]*failed too: Read-only file system", message):
+        print(f"{t}.csv")
+PY
+)
+python3 "$TESTS/verify_tables.py" "$out" "$WORK/reference" "${torn[@]/#/--torn=}" || fail "the tables are not valid (see above)"
 for t in truth measurements torques vehicle; do
-  step="$(tail -n 1 "$out/$t.csv" | cut -d, -f1)"
-  [ -z "$last" ] || [ "$step" = "$last" ] || fail "$t.csv ends at step $step, the others at $last"
-  last="$step"
+  step="$(python3 -c 'import sys; d = open(sys.argv[1], "rb").read(); d = d[:d.rfind(b"\n")]
+print(d[d.rfind(b"\n") + 1:].split(b",")[0].decode())' "$out/$t.csv")"   # the last complete row's
+  if [[ " ${torn[*]} " == *" $t.csv "* ]]; then
+    [ "$step" -ge "$last" ] || fail "$t.csv (not cut back, as said) ends at step $step, before the tables' $last"
+    echo "$t.csv could not be cut back (said so): its last complete row is step $step"
+  else
+    [ "$step" = "$last" ] || fail "$t.csv ends at step $step, the message says the tables end at $last"
+  fi
 done
 [ "$last" -lt 36000 ] || fail "every step is on disk: the file system went read-only too late"
-echo "every table ends at step $last, a complete row"
+echo "the tables end at step $last, complete rows"

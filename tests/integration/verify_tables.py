@@ -12,6 +12,8 @@ consecutive from 0; and the file is a prefix of the reference run's file, byte f
 --complete: each table has exactly the reference's rows.
 --common-prefix: the reference may also be the shorter one (a reference run that failed
 too): the shorter file must be a prefix of the longer.
+--torn NAME (repeatable): a table the program said it could not cut back to a complete row
+(the file system refused): it may end in part of a row, still a prefix of the reference's.
 --status S: summary.json exists with that status, its last_step is the last step of every
 table, its rows their number of rows and its simulated_s their last t, and
 samples_per_topic["records"] equals each table's number of rows (every record the logger
@@ -27,10 +29,13 @@ TABLES = {"truth.csv": "truth", "measurements.csv": "measurements", "torques.csv
           "vehicle.csv": "vehicle"}
 
 
-def check_table(path, reference_path, common_prefix=False):
-    """Returns the number of data rows; raises AssertionError naming the problem."""
+def check_table(path, reference_path, common_prefix=False, torn=False):
+    """Returns the number of complete data rows; raises AssertionError naming the problem."""
     data = open(path, "rb").read()
     reference = open(reference_path, "rb").read()
+    if torn:
+        assert reference.startswith(data), f"{path}: it is not a prefix of {reference_path}"
+        data = data[:data.rfind(b"\n") + 1]
     assert data.endswith(b"\n"), f"{path}: the last row is incomplete (no newline at the end)"
     lines = data.decode("ascii").split("\n")[:-1]
     header = reference.decode("ascii").split("\n", 1)[0]
@@ -64,13 +69,15 @@ def main():
     parser.add_argument("--min-rows", type=int, default=0)
     parser.add_argument("--complete", action="store_true")
     parser.add_argument("--common-prefix", action="store_true")
+    parser.add_argument("--torn", action="append", default=[], choices=list(TABLES))
     args = parser.parse_args()
     rows = {}
     try:
         for name in TABLES:
             path = os.path.join(args.run_dir, name)
             assert os.path.exists(path), f"{path} is missing"
-            rows[name] = check_table(path, os.path.join(args.reference_dir, name), args.common_prefix)
+            rows[name] = check_table(path, os.path.join(args.reference_dir, name), args.common_prefix,
+                                     name in args.torn)
             assert rows[name] >= args.min_rows, f"{path}: {rows[name]} rows, expected at least {args.min_rows}"
             if args.complete:
                 expected = open(os.path.join(args.reference_dir, name), "rb").read().count(b"\n") - 1
