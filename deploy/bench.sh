@@ -469,6 +469,7 @@ if [ "$quick" = 0 ] && [ "${GYROCOSIM_BENCH_EXTRA:-1}" != 0 ]; then
     name="$(basename "$f" .sh)"
     case "$name" in
       security) continue ;;   # part 5
+      lib) continue ;;        # what they share, not a benchmark
       campaign) args=(--quick --domain "$cosim_domain" --out "$work/campaign") ;;
       monitor) args=(--domain "$cosim_domain" --work "$work/monitor") ;;
       *) args=() ;;
