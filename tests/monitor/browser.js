@@ -39,8 +39,9 @@ async function waitFor(page, what, fn, timeoutMs, ...args) {
 }
 
 (async () => {
-  const browser = await puppeteer.launch({
+  let browser = await puppeteer.launch({
     executablePath: "/usr/bin/chromium", headless: true,
+    handleSIGTERM: mode !== "hold",  // hold: SIGTERM ends the measurement, then the browser
     args: ["--no-sandbox", "--disable-gpu", "--no-first-run", "--disable-extensions", "--disable-background-networking"],
   });
   const timer = setTimeout(() => fail("the browser test took over 180 s"), 180000);
@@ -60,8 +61,17 @@ async function waitFor(page, what, fn, timeoutMs, ...args) {
     const seen = {};
     if (mode === "hold") {  // deploy/bench/monitor.sh: the page open while a run goes on
       clearTimeout(timer);
+      // No DevTools client stays attached while the run is measured, as in a person's
+      // browser: puppeteer's protocol events for every message of the stream would be
+      // measured too. It connects again at SIGTERM to read the page's counters.
+      const endpoint = browser.wsEndpoint();
+      const closeBrowser = browser.process();
+      await browser.disconnect();
       await new Promise((resolve) => process.on("SIGTERM", resolve));
-      const m = await page.evaluate(() => window.monitor);
+      browser = await puppeteer.connect({ browserWSEndpoint: endpoint });
+      const [open] = (await browser.pages()).filter((p) => p.url().startsWith(origin));
+      if (!open) { closeBrowser.kill("SIGKILL"); fail("the page is gone from the browser"); }
+      const m = await open.evaluate(() => window.monitor);
       const span = (m.lastFrameAt - m.firstFrameAt) / 1000;
       console.log(JSON.stringify({ mode, frames: m.frames, frames_per_s: span > 0 ? (m.frames - 1) / span : null }));
       return;
