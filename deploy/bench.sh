@@ -487,7 +487,7 @@ fi
 cut -d' ' -f1-3 /proc/loadavg > "$work/loadavg-end.txt"
 python3 "$report" assemble "$work" "$out"
 if [ -s "$work/cosim.steps.json" ]; then
-  python3 "$report" histogram "$work/cosim.steps.json" "$(dirname "$out")/step-histogram.png"
+  /usr/bin/python3 "$report" histogram "$work/cosim.steps.json" "$(dirname "$out")/step-histogram.png"  # Debian's matplotlib
 fi
 python3 - "$work" "$out" "${extra[@]}" <<'PY' || die "could not add the other benchmarks to $out"
 import json, os, sys

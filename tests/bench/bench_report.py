@@ -117,36 +117,32 @@ def step_times(path, method, out):
 
 
 def histogram_png(steps_json, out):
-    """A PNG of the step-time histogram (log-x bins, log-y counts), written with zlib only
-    (no plotting library on the bench machine): one bar per bin, the p50/p99 marked."""
-    import struct
-    import zlib
+    """The step-time histogram as a PNG (Debian's matplotlib, deploy/setup.sh): steps per bin
+    on log-log axes, the p50, p99 and p99.9 marked."""
+    import matplotlib
+    matplotlib.use("Agg")  # no display needed
+    import matplotlib.pyplot as plt
     h = load(steps_json)
     counts, edges = h["histogram"]["counts"], h["histogram"]["edges_us"]
-    width, height, bar = 8 * len(counts) + 20, 240, 8
-    img = [[(255, 255, 255)] * width for _ in range(height)]
-    top = max(math.log10(c + 1) for c in counts) or 1.0
-    for i, c in enumerate(counts):
-        hgt = int((height - 30) * math.log10(c + 1) / top)
-        for y in range(height - 20 - hgt, height - 20):
-            for x in range(10 + i * bar, 10 + i * bar + bar - 1):
-                img[y][x] = (60, 90, 160)
-    def mark(value, color):
-        i = next((k for k in range(len(counts)) if edges[k + 1] > value), len(counts) - 1)
-        for y in range(5, height - 20):
-            img[y][10 + i * bar + bar // 2] = color
-    mark(h["p50_us"], (0, 150, 0))
-    mark(h["p99_us"], (200, 0, 0))
-    for decade in range(7):  # ticks at 10 us, 100 us, ..., 10 s
-        x = 10 + decade * 10 * bar
-        if x < width:
-            for y in range(height - 20, height - 10):
-                img[y][x] = (0, 0, 0)
-    raw = b"".join(b"\x00" + bytes(v for px in row for v in px) for row in img)
-    chunk = lambda tag, data: struct.pack(">I", len(data)) + tag + data + struct.pack(">I", zlib.crc32(tag + data) & 0xffffffff)
-    png = (b"\x89PNG\r\n\x1a\n" + chunk(b"IHDR", struct.pack(">IIBBBBB", width, height, 8, 2, 0, 0, 0)) +
-           chunk(b"IDAT", zlib.compress(raw, 9)) + chunk(b"IEND", b""))
-    open(out, "wb").write(png)
+    fig, ax = plt.subplots(figsize=(8, 4.5), dpi=100)
+    ax.stairs(counts, edges, fill=True, color="#3c5aa0", label="steps per bin")
+    for key, name, colour in (("p50_us", "p50", "#1a9641"), ("p99_us", "p99", "#d7191c"),
+                              ("p999_us", "p99.9", "#7b3294")):
+        ax.axvline(h[key], color=colour, linestyle="--", label=f"{name} {h[key]:.0f} us")
+    ax.axvline(4 * h["p50_us"], color="#999999", linestyle=":", label="4 x p50")
+    ax.set_xscale("log")
+    ax.set_yscale("log")
+    used = [i for i, c in enumerate(counts) if c] or [0]
+    ax.set_xlim(edges[used[0]] / 1.5, edges[used[-1] + 1] * 1.5)
+    ax.set_xlabel("step time [us] (the plant's clock)")
+    ax.set_ylabel("steps")
+    ax.set_title(f"{h['steps_timed']} steps: mean {h['mean_us']:.1f} us, {100 * h['slow_fraction']:.1f} % above "
+                 f"4 x p50 taking {100 * h['slow_time_share']:.0f} % of the time", fontsize=10)
+    ax.legend(fontsize=8)
+    ax.grid(True, which="major", alpha=0.3)
+    fig.tight_layout()
+    fig.savefig(out)
+    plt.close(fig)
 
 
 # --- assemble -------------------------------------------------------------------------
