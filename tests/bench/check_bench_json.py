@@ -4,6 +4,7 @@ issue is there and every figure is a finite number (the times themselves are not
 cosim_step_p50_us / _p99_us may be null only when bench.json says why (cosim_step_timing)."""
 import json
 import math
+import os
 import sys
 
 NUMBERS = ["dds_rtt_p50_us", "dds_rtt_p99_us", "cosim_step_mean_us", "cosim_steps_per_s", "cosim_rtf",
@@ -51,6 +52,11 @@ def main(path):
             finite_positive(p.get(k)) for p in pairs
             for k in ["h5_p50_us", "noh5_p50_us", "h5_logger_rows_per_cpu_s", "noh5_logger_rows_per_cpu_s", "h5_file_bytes"]):
         errors.append(f"h5_pairs = {pairs!r}: expected the alternated runs with and without run.h5")
+    png = data.get("cosim_step_histogram_png")
+    if png is not None:  # null only with no step times (cosim_step_timing says why)
+        png_path = os.path.join(os.path.dirname(os.path.abspath(path)), png)
+        if not os.path.isfile(png_path) or open(png_path, "rb").read(8) != b"\x89PNG\r\n\x1a\n":
+            errors.append(f"cosim_step_histogram_png = {png!r}: {png_path} is not a PNG")
     security = data.get("security")
     if not isinstance(security, dict) or not all(
             finite_positive(security.get(k)) for k in ["plain_step_us", "secure_step_us", "secure_over_plain"]):
