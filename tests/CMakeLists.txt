@@ -46,7 +46,11 @@ endforeach()
 
 add_subdirectory(integration)
 add_subdirectory(stability)
-add_subdirectory(bench)
+# The benchmark measures time, which the sanitizers change: the sanitizer stage neither runs
+# nor builds it.
+if(NOT GYROCOSIM_SANITIZE)
+  add_subdirectory(bench)
+endif()
 add_subdirectory(contract)
 add_subdirectory(multihost)
 add_subdirectory(security)
