@@ -30,9 +30,10 @@ run_id="$(new_run_id)"
 secure_start "$WORK/secure" "$run_id"
 out="$SECURE_OUT"
 forge "$WORK/forge-partition.log" 3 "$WORK/logger-identity.xml" "$run_id" --writer-partition gyrocosim.from.plant
-grep -q '^writer=refused$' "$WORK/forge-partition.log" || fail "the writer in gyrocosim.from.plant was not refused"
+# Fast DDS's own log lines share the file and may run on at a line's end (colour codes).
+grep -qE '^writer=refused([^a-z_]|$)' "$WORK/forge-partition.log" || fail "the writer in gyrocosim.from.plant was not refused"
 forge "$WORK/forge.log" 0 "$WORK/logger-identity.xml" "$run_id"
-grep -q '^sent failed: .* acknowledged=1$' "$WORK/forge.log" ||
+grep -qE '^sent failed: .* acknowledged=1([^0-9]|$)' "$WORK/forge.log" ||
   fail "the forged Status was not acknowledged by the run's status readers (not delivered)"
 for n in "${COSIM_NAMES[@]}"; do exited "${PID[$n]}" && fail "$n ended before the forged Status was sent: not mid-run"; done
 wait_for 240 "${COSIM_NAMES[@]}"
