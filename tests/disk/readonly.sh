@@ -64,10 +64,14 @@ for t in ("truth", "measurements", "torques", "vehicle"):
         print(f"{t}.csv")
 PY
 )
-python3 "$TESTS/verify_tables.py" "$out" "$WORK/reference" "${torn[@]/#/--torn=}" || fail "the tables are not valid (see above)"
+valid="$(python3 "$TESTS/verify_tables.py" "$out" "$WORK/reference" "${torn[@]/#/--torn=}")" ||
+  fail "the tables are not valid (see above)"
+echo "$valid"
 for t in truth measurements torques vehicle; do
-  step="$(python3 -c 'import sys; d = open(sys.argv[1], "rb").read(); d = d[:d.rfind(b"\n")]
-print(d[d.rfind(b"\n") + 1:].split(b",")[0].decode())' "$out/$t.csv")"   # the last complete row's
+  # The last complete row's step, from the complete rows verify_tables counted (steps from 0).
+  rows="$(grep -o "$t\.csv [0-9]* rows" <<< "$valid" | cut -d' ' -f2)"
+  [ -n "$rows" ] || fail "verify_tables did not count $t.csv's rows: $valid"
+  step=$((rows - 1))
   if [[ " ${torn[*]} " == *" $t.csv "* ]]; then
     [ "$step" -ge "$last" ] || fail "$t.csv (not cut back, as said) ends at step $step, before the tables' $last"
     echo "$t.csv could not be cut back (said so): its last complete row is step $step"
