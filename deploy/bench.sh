@@ -117,6 +117,7 @@ probe=""
 shm_track_file="$work/shm-files"
 : > "$shm_track_file"
 source "$here/launch/shm.sh"
+source "$here/launch/proc.sh"   # log_tail
 
 stop_pids() {
   local p t
@@ -142,6 +143,12 @@ track_shm() {
 # Our files that still exist and that nobody uses.
 shm_ours_unused() {
   { shm_leftovers "$shm_track_file" "$ping_domain"; shm_leftovers "$shm_track_file" "$cosim_domain"; } | sort -u
+}
+# Before a run (none of ours running): the port files the last one left go, as with run.sh.
+clear_domains() {
+  local stale
+  stale="$(shm_ours_unused)"
+  [ -z "$stale" ] || rm -f $stale
 }
 cleanup() {
   local status=$?
@@ -256,6 +263,7 @@ cosim_run() {
   mkdir -p "$dir/logs"
   run_id="${cosim_run_id:-$(od -An -N8 -tu8 /dev/urandom | tr -d ' ')}"
   local common=("${cosim_scenario:-$scenario}" --domain "$cosim_domain" --run-id "$run_id") order=(plant)
+  [ ${#pids[@]} -gt 0 ] || clear_domains
   for s in "${GYROCOSIM_ROLES[@]}"; do [ "$s" = plant ] || order+=("$s"); done
   for s in "${order[@]}"; do
     local extra=()
@@ -280,7 +288,7 @@ cosim_run() {
     stop_pids
     for s in "${GYROCOSIM_ROLES[@]}"; do
       echo "--- $s:" >&2
-      tail -n 5 "$dir/logs/$s.log" | tr '\r' '\n' | grep -v '^t = ' >&2 || true
+      log_tail "$dir/logs/$s.log" 5 >&2
     done
     die "the distributed run ($tag) failed: $why"
   fi
@@ -398,6 +406,7 @@ tap_cosim() {
   cosim_run_id="$(od -An -N8 -tu8 /dev/urandom | tr -d ' ')"
   mkdir -p "$work/$tag"
   if [ "$with_tap" = 1 ]; then
+    clear_domains
     run_bg "$work/$tag/tap.csv" "$bin/gyro-bench-rusage" --out "$work/$tag.tap.rusage.json" -- \
       "$here/launch/tap.sh" --domain "$cosim_domain" --run-id "$cosim_run_id" --csv
     tap_pid=$last_pid

@@ -12,7 +12,7 @@ set -euo pipefail
 here="$(cd "$(dirname "${BASH_SOURCE[0]}")" && pwd)"
 repo="$(cd "$here/.." && pwd)"
 source "$here/launch/shm.sh"
-source "$here/launch/proc.sh"   # exited
+source "$here/launch/proc.sh"   # exited, log_tail
 source "$here/launch/roles.sh"
 services=("${GYROCOSIM_ROLES[@]}")
 
@@ -232,7 +232,7 @@ for i in "${!services[@]}"; do
     *) culprits="$culprits $s"
        if [ "$c" -eq 137 ]; then why="was killed (SIGKILL)"; elif [ "$c" -gt 128 ]; then why="died of signal $((c - 128))"; else why="failed"; fi
        echo "run.sh: service $s $why (exit $c); last lines of $logs/$s.log:" >&2
-       tail -n 5 "$logs/$s.log" | tr '\r' '\n' | grep -v '^t = ' | grep . | sed 's/^/    /' >&2 || true ;;
+       log_tail "$logs/$s.log" 5 | sed 's/^/    /' >&2 ;;
   esac
 done
 [ -z "$interrupted" ] || echo "run.sh: interrupted:$interrupted" >&2

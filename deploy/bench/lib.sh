@@ -29,14 +29,23 @@ bench_cleanup() {
   [ -z "$left" ] || rm -f $left
 }
 
+# bench_clear_domain: before a run, while none of ours runs: the port files the last one
+# left go, as with run.sh.
+bench_clear_domain() {
+  local stale
+  stale="$(shm_leftovers "$shm_file" "$domain")"
+  [ -z "$stale" ] || rm -f $stale
+}
+
 # bench_loop DIR RUN_ID [NAME=VALUE...]: the four services through their launch scripts
 # (with those variables set), the plant's step clock in DIR/step-times.txt, logs in
-# DIR/logs; the pids in $watched are tracked for shared memory too. 0 if every service
-# exited 0, else 1 (the failed one named on stderr).
+# DIR/logs; the pids in $watched (started after bench_clear_domain) are tracked for shared
+# memory too. 0 if every service exited 0, else 1 (the failed one named on stderr).
 bench_loop() {
   local dir="$1" run_id="$2" s c rc=0
   shift 2
   local -A pid=()
+  [ ${#pids[@]} -gt 0 ] || bench_clear_domain
   for s in "${GYROCOSIM_ROLES[@]}"; do
     local extra=()
     [ "$s" = logger ] && extra=(--out "$dir/run")

@@ -41,6 +41,7 @@ one_run() {
   mkdir -p "$dir/logs"
   run_id="$(new_bench_run_id)"
   if [ "$v" = page ]; then
+    bench_clear_domain
     "$repo/deploy/launch/monitor.sh" --domain "$domain" --run-id "$run_id" --scenario "$scenario" \
       --listen 127.0.0.1:0 > "$dir/logs/monitor.log" 2>&1 &
     mon=$!

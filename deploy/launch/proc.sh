@@ -7,3 +7,13 @@ exited() {
   stat="${stat##*) }"
   [ "${stat%% *}" = Z ]
 }
+
+# log_tail LOG N: what a failed service's log says last - its last N lines (progress lines
+# left out), or, when it died of a fault, its crash report's first line and top frames.
+log_tail() {
+  if grep -q ': fatal signal [A-Z]* (' "$1" 2>/dev/null; then
+    sed -n '/: fatal signal [A-Z]* (/,$p' "$1" | head -n 13
+  else
+    tail -n "$2" "$1" | tr '\r' '\n' | grep -v '^t = ' | grep . || true
+  fi
+}

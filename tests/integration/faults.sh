@@ -1,5 +1,6 @@
 #!/usr/bin/env bash
-# faults.sh BIN DOMAIN WORK SERVICE SIGNAL: a service killed (KILL) or hung (STOP) in the
+# faults.sh BIN DOMAIN WORK SERVICE SIGNAL: a service killed (KILL), hung (STOP) or dying of
+# a fault (SEGV: its log must hold its crash report, services/dds crash_report.hpp) in the
 # middle of a deploy/run.sh run (paced at 20 x real time, the default cosim.liveliness_timeout 5 s).
 # Checks: every other service reports the loss within the lease (+ margin), naming the
 # lost service and the steps completed, and exits 2; run.sh exits non-zero naming it and
@@ -8,7 +9,7 @@
 # killed, at least every step it had reported recorded); no process or /dev/shm file of
 # the run is left. Prints the detection time of each remaining service.
 source "$(dirname "${BASH_SOURCE[0]}")/lib.sh"
-[ $# -eq 2 ] || fail "usage: faults.sh BIN DOMAIN WORK SERVICE KILL|STOP"
+[ $# -eq 2 ] || fail "usage: faults.sh BIN DOMAIN WORK SERVICE KILL|STOP|SEGV"
 victim="$1"
 signal="$2"
 # The default lease, not a shorter one for speed: a process killed while it holds the lock
@@ -76,6 +77,17 @@ grep -q "run.sh: the run failed: .*$victim" "$WORK/run.out" || fail "run.sh does
 grep -q "run.sh: stopped because of it:" "$WORK/run.out" || fail "run.sh does not list the services that stopped"
 exited "$pid" || fail "gyro-$victim (pid $pid) still exists after run.sh returned"
 [ -z "$(on_domain)" ] || fail "processes left after run.sh: $(on_domain)"
+
+if [ "$signal" = SEGV ]; then
+  log="$out/logs/$victim.log"
+  grep -q "^gyro-$victim: fatal signal SEGV (Segmentation fault); the call stack" "$log" ||
+    fail "gyro-$victim's log has no crash report: $(tail -n 5 "$log")"
+  frames=$(sed -n "/^gyro-$victim: fatal signal SEGV/,/^gyro-$victim: end of the call stack/p" "$log" | grep -c '^/.*\[0x[0-9a-f]*\]$' || true)
+  [ "$frames" -ge 3 ] || fail "gyro-$victim's crash report lists $frames frames of its call stack (expected 3 or more)"
+  grep -q "^gyro-$victim: end of the call stack" "$log" || fail "gyro-$victim's crash report does not end"
+  grep -q "^    gyro-$victim: fatal signal SEGV" "$WORK/run.out" || fail "run.sh does not show gyro-$victim's crash report"
+  echo "gyro-$victim's crash report: $frames frames"
+fi
 
 if [ "$victim" = logger ]; then
   # Killed: no summary. Every step the logger had reported recorded must be on disk.

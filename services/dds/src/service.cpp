@@ -7,6 +7,7 @@
 
 #include "gyrocosim/config/error.hpp"
 #include "gyrocosim/dds/command_line.hpp"
+#include "gyrocosim/dds/crash_report.hpp"
 #include "gyrocosim/dds/error.hpp"
 #include "gyrocosim/dds/exit.hpp"
 #include "gyrocosim/dds/participant.hpp"
@@ -75,6 +76,7 @@ int service_main(int argc, char** argv, msg::Role role, const char* program, con
     return 0;
   }
   install_signal_handlers();
+  install_crash_report(program);
   name_exit_watchdog(program);
 
   SessionConfig config;

@@ -1,6 +1,6 @@
 #pragma once
 // What gyro-tap's and gyro-monitor's main() share: the command line (a usage error exits
-// kExitUsage with the usage), --help, the signal handlers, and every error as one message
+// kExitUsage with the usage), --help, the signal handlers and the crash report, and every error as one message
 // and kExitFailed with a bounded teardown.
 #include <exception>
 #include <iostream>
@@ -8,6 +8,7 @@
 #include <string>
 
 #include "gyrocosim/config/exit_codes.hpp"
+#include "gyrocosim/dds/crash_report.hpp"
 #include "gyrocosim/dds/exit.hpp"
 #include "gyrocosim/dds/session.hpp"
 
@@ -30,6 +31,7 @@ int observer_main(int argc, char** argv, const char* program, const Parse& parse
     return kExitOk;
   }
   install_signal_handlers();
+  install_crash_report(program);
   try {
     return run(options);
   } catch (const std::exception& e) {
