@@ -5,7 +5,7 @@
 # distributed, in P pairs (default 3) alternated within one run of this script (the order
 # reversed every other pair, so that a drift of this shared machine's speed weighs on both
 # alike): `none` (no observer) and `page` (gyro-monitor, and Debian's chromium headless with
-# the page open: tests/monitor/browser.js hold). Each run is timed by the plant's own clock
+# the page open for 5 s before the run starts: tests/monitor/browser.js hold). Each run is timed by the plant's own clock
 # (GYROCOSIM_STEP_TIMES) and its tables must equal gyro-sim's. Prints one JSON object: the
 # medians over the pairs of the step p50 of each and of the per-pair ratio page / none, and
 # the frames per second the page got. Domain D (default 229). GYROCOSIM_BIN_DIR: the programs.
@@ -15,7 +15,7 @@ here="$(cd "$(dirname "${BASH_SOURCE[0]}")" && pwd)"
 repo="$(cd "$here/../.." && pwd)"
 die() { echo "bench/monitor.sh: $*" >&2; exit 1; }
 
-steps=20000 pairs=3 domain=229 work=""
+steps=20000 pairs=3 domain=229 work="" settle_s=5
 while [ $# -gt 0 ]; do
   case "$1" in
     --steps) steps="$2"; shift 2 ;;
@@ -58,6 +58,10 @@ one_run() {
     pids+=($!)
     for t in $(seq 600); do [ -f "$dir/page-open" ] && break; exited "$page" && break; sleep 0.1; done
     [ -f "$dir/page-open" ] || die "the browser did not open the page: $(cat "$dir/page.err")"
+    # The run starts on a page that has been open a while, as a person's would be: in its first
+    # seconds on a page, chromium here works about twice as hard (13 % of a CPU in the first
+    # 2.5 s after loading it, 7 % after that, the frames arriving all along).
+    sleep "$settle_s"
   fi
   watched="$mon" bench_loop "$dir" "$run_id" || { tail -n 3 "$dir"/logs/*.log >&2; die "$v: the run failed ($dir)"; }
   if [ -n "$page" ]; then

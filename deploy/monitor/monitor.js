@@ -1,4 +1,4 @@
-// gyro-monitor's page: one Server-Sent Events stream (/api/events), a frame every 125 ms:
+// gyro-monitor's page: one Server-Sent Events stream (/api/events), a frame every 160 ms:
 // the first holds everything so far, the next ones what is new (points, events). Strings
 // that came from the wire are only ever set as textContent.
 "use strict";
@@ -24,7 +24,11 @@ function duration(s) {
   const h = Math.floor(s / 3600), m = Math.floor((s % 3600) / 60), r = s % 60;
   return (h ? h + " h " : "") + (h || m ? m + " min " : "") + r.toFixed(h || m ? 0 : 1) + " s";
 }
-function setBadge(el, cls, text) { el.className = "badge " + cls; el.textContent = text; }
+// Text and classes are written only where they changed: writing the same again still costs
+// the browser a style, layout and paint pass at every frame.
+function setText(el, text) { if (el.textContent !== text) el.textContent = text; }
+function setClass(el, cls) { if (el.className !== cls) el.className = cls; }
+function setBadge(el, cls, text) { setClass(el, "badge " + cls); setText(el, text); }
 
 // Shades the intervals outside the certified region on the angles plot.
 const shade = {
@@ -91,55 +95,61 @@ function drawTrack(latest) {
   ctx.fillStyle = "#d62728"; ctx.beginPath(); ctx.arc(X(p[col.lon]), Y(p[col.lat]), 4, 0, 2 * Math.PI); ctx.fill();
 }
 
+const MEMBER_COLUMNS = 9;
+// One row per member, in the frame's order; the rows stay and only their cells' text changes.
 function showMembers(members) {
   const body = $("members");
-  body.replaceChildren();
-  for (const m of members) {
-    const tr = document.createElement("tr");
-    if (m.silent) tr.className = "silent";
-    const cells = [m.role, m.program, m.host, m.pid, m.state, m.step, m.lag === null ? "-" : m.lag,
-                   m.silent ? "silent " + fmt(m.heard_s_ago, 2) + " s" : fmt(m.heard_s_ago, 2) + " s ago", m.message];
-    cells.forEach((v, i) => {
-      const td = document.createElement("td");
-      td.textContent = String(v);
-      if (i === 5 || i === 6) td.className = "num";
-      tr.appendChild(td);
-    });
-    body.appendChild(tr);
-  }
+  const placeholder = body.rows.length === 1 && body.rows[0].cells.length === 1;
   if (members.length === 0) {
-    const tr = document.createElement("tr"), td = document.createElement("td");
-    td.colSpan = 9; td.className = "dim";
-    td.textContent = window.monitor.mode === "recorded" ? "a recorded run: its members are not in the run directory" : "no member heard yet";
-    tr.appendChild(td); body.appendChild(tr);
+    if (!placeholder) {
+      body.replaceChildren();
+      const td = body.insertRow().insertCell();
+      td.colSpan = MEMBER_COLUMNS; td.className = "dim";
+    }
+    setText(body.rows[0].cells[0], window.monitor.mode === "recorded" ?
+      "a recorded run: its members are not in the run directory" : "no member heard yet");
+    return;
   }
+  if (placeholder) body.replaceChildren();
+  while (body.rows.length > members.length) body.deleteRow(-1);
+  while (body.rows.length < members.length) {
+    const tr = body.insertRow();
+    for (let i = 0; i < MEMBER_COLUMNS; i++) tr.insertCell().className = i === 5 || i === 6 ? "num" : "";
+  }
+  members.forEach((m, r) => {
+    const tr = body.rows[r];
+    setClass(tr, m.silent ? "silent" : "");
+    const heard = m.silent ? "silent " + fmt(m.heard_s_ago, 2) + " s" : fmt(m.heard_s_ago, 2) + " s ago";
+    [m.role, m.program, m.host, m.pid, m.state, m.step, m.lag === null ? "-" : m.lag, heard, m.message]
+      .forEach((v, i) => setText(tr.cells[i], String(v)));
+  });
 }
 
 function showCertificate(c, now, why) {
   const el = $("certificate"), detail = $("certificate-detail");
-  if (!c) { setBadge(el, "", "certificate: unknown"); detail.textContent = why || ""; return; }
-  if (!c.applies) { setBadge(el, "", "certificate: does not apply"); detail.textContent = why || ""; return; }
+  if (!c) { setBadge(el, "", "certificate: unknown"); setText(detail, why || ""); return; }
+  if (!c.applies) { setBadge(el, "", "certificate: does not apply"); setText(detail, why || ""); return; }
   const m = c.min_margin;
   const margins = m ? "least margins a11 " + fmt(m.a11) + ", delta " + fmt(m.delta) +
     (m.a33_star === null ? "" : ", a33* " + fmt(m.a33_star) + ", delta* " + fmt(m.delta_star)) + " at t = " + fmt(m.at_t_s, 4) + " s" : "";
   const outsideText = c.steps_outside ? c.steps_outside + " steps outside, first at t = " + fmt(c.first_outside_t_s, 4) + " s; " : "";
   if (now) {
     setBadge(el, now.inside ? "inside" : "outside", now.inside ? "certificate: inside now" : "certificate: OUTSIDE now");
-    detail.textContent = "(2.19) now: a11 " + fmt(now.a11) + ", delta " + fmt(now.delta) +
-      (now.a33_star === null ? "" : ", a33* " + fmt(now.a33_star) + ", delta* " + fmt(now.delta_star)) + "; " + outsideText + margins;
+    setText(detail, "(2.19) now: a11 " + fmt(now.a11) + ", delta " + fmt(now.delta) +
+      (now.a33_star === null ? "" : ", a33* " + fmt(now.a33_star) + ", delta* " + fmt(now.delta_star)) + "; " + outsideText + margins);
   } else {
     setBadge(el, c.holds_at_every_step ? "inside" : "outside",
       c.holds_at_every_step ? "certificate: held at every step" : "certificate: outside at " + c.steps_outside + " steps");
-    detail.textContent = outsideText + margins;
+    setText(detail, outsideText + margins);
   }
 }
 
 function showSummary(text) {
   let s;
-  try { s = JSON.parse(text); } catch (e) { $("summary").textContent = "summary.json: not readable (" + e.message + ")"; return null; }
-  $("summary").textContent = "summary.json: " + s.status + (s.error ? " (" + s.error + ")" : "") + ", " + s.steps + " steps, " +
+  try { s = JSON.parse(text); } catch (e) { setText($("summary"), "summary.json: not readable (" + e.message + ")"); return null; }
+  setText($("summary"), "summary.json: " + s.status + (s.error ? " (" + s.error + ")" : "") + ", " + s.steps + " steps, " +
     fmt(s.simulated_s, 5) + " s simulated in " + fmt(s.wall_s, 4) + " s (real-time factor " + fmt(s.real_time_factor, 4) +
-    "), max |alpha| " + fmt(s.max_abs_alpha_deg, 4) + " deg, final alpha " + fmt(s.final_alpha_deg, 4) + " deg";
+    "), max |alpha| " + fmt(s.max_abs_alpha_deg, 4) + " deg, final alpha " + fmt(s.final_alpha_deg, 4) + " deg");
   return s;
 }
 
@@ -154,11 +164,17 @@ function addEvents(events) {
   if (events.length) list.scrollTop = list.scrollHeight;
 }
 
+let shownRuns = "";  // the runs list as last built (rebuilt only when it changes)
 function showRuns(frame) {
-  $("domain").textContent = frame.domain;
+  setText($("domain"), String(frame.domain));
   const box = $("runs-box"), list = $("runs");
-  box.hidden = frame.mode !== "live" || (frame.runs.length <= 1 && frame.run);
+  const hidden = frame.mode !== "live" || (frame.runs.length <= 1 && !!frame.run);
+  if (box.hidden !== hidden) box.hidden = hidden;
+  const key = hidden ? "" : JSON.stringify(frame.runs);
+  if (key === shownRuns) return;
+  shownRuns = key;
   list.replaceChildren();
+  if (hidden) return;
   for (const r of frame.runs) {
     const li = document.createElement("li"), a = document.createElement("a");
     a.href = "?run=" + encodeURIComponent(r.id);
@@ -183,7 +199,7 @@ function onFrame(frame) {
   addEvents(frame.events);
   outside = run.outside;
 
-  $("run-id").textContent = frame.mode === "recorded" ? "run directory " + frame.run_dir : "run " + run.id;
+  setText($("run-id"), frame.mode === "recorded" ? "run directory " + frame.run_dir : "run " + run.id);
   let status = run.status, cert = run.certificate, why = run.certificate_why;
   if (run.summary !== null) {
     const s = showSummary(run.summary);
@@ -192,22 +208,23 @@ function onFrame(frame) {
   mon.status = status;
   mon.step = run.step;
   setBadge($("status"), status, status);
-  $("step").textContent = run.step;
-  $("steps").textContent = run.steps;
-  $("time").textContent = run.t_s === null ? "-" : run.t_s.toFixed(1) + " s of " + (run.duration_s === null ? "-" : run.duration_s.toFixed(1) + " s");
-  $("rtf").textContent = run.rtf === null ? "-" : run.rtf.toFixed(1);
-  $("eta").textContent = status === "running" ? duration(run.eta_s) : "-";
-  $("elapsed").textContent = duration(run.elapsed_s);
-  $("bar").style.width = (100 * Math.min(1, Math.max(0, run.progress || 0))).toFixed(1) + "%";
+  setText($("step"), String(run.step));
+  setText($("steps"), String(run.steps));
+  setText($("time"), run.t_s === null ? "-" : run.t_s.toFixed(1) + " s of " + (run.duration_s === null ? "-" : run.duration_s.toFixed(1) + " s"));
+  setText($("rtf"), run.rtf === null ? "-" : run.rtf.toFixed(1));
+  setText($("eta"), status === "running" ? duration(run.eta_s) : "-");
+  setText($("elapsed"), duration(run.elapsed_s));
+  const width = (100 * Math.min(1, Math.max(0, run.progress || 0))).toFixed(1) + "%";
+  if ($("bar").style.width !== width) $("bar").style.width = width;
   showMembers(run.members);
   showCertificate(cert, run.certificate_now, why);
   if (run.latest) {
     const p = run.latest;
-    $("now").textContent = "now: " + fmt(p[col.lat], 6) + "\u00b0, " + fmt(p[col.lon], 6) + "\u00b0, speed " + fmt(p[col.speed], 4) +
-      " m/s, course " + fmt(p[col.course], 4) + "\u00b0; alpha " + fmt(p[col.alpha], 4) + "\u00b0";
+    setText($("now"), "now: " + fmt(p[col.lat], 6) + "\u00b0, " + fmt(p[col.lon], 6) + "\u00b0, speed " + fmt(p[col.speed], 4) +
+      " m/s, course " + fmt(p[col.course], 4) + "\u00b0; alpha " + fmt(p[col.alpha], 4) + "\u00b0");
   }
   // The figures change with every frame; the plots are redrawn at most every PLOT_PERIOD_MS
-  // (a headless chromium spent 28 % of a CPU redrawing them at 8 Hz, on the run's host).
+  // (redrawn with every frame, they cost a headless chromium 28 % of a CPU at 8 frames a second).
   if (frame.points.length || frame.reset) dirty = true;
   if (dirty && performance.now() - lastPlot >= PLOT_PERIOD_MS) {
     dirty = false;

@@ -13,7 +13,9 @@
 
 namespace gyrocosim::monitor {
 
-inline constexpr int kFramePeriod_ms = 125;  // 8 frames a second to each page
+// 6.25 frames a second to each page: at least 5 (issue 17), and no more, for each one costs
+// the browser a pass of its rendering pipeline, on the run's host when it is opened there.
+inline constexpr int kFramePeriod_ms = 160;
 inline constexpr int kMaxStreams = 16;       // pages open at once (each holds a worker)
 inline constexpr int kWorkers = 24;          // the rest answer files and snapshots
 

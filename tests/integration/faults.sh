@@ -30,6 +30,7 @@ edit_scenario "$SCENARIOS/flight_short.yaml" "$scenario" \
 "$BIN/gyro-sim" "$scenario" --out "$WORK/local" > "$WORK/local.log" 2>&1 || fail "gyro-sim: $(cat "$WORK/local.log")"
 
 out="$WORK/run"
+[ "$signal" != SEGV ] || ulimit -c 0   # the crash report is the test, not a core file in the build tree
 "$REPO/deploy/run.sh" "$scenario" --out "$out" --domain "$DOMAIN" > "$WORK/run.out" 2>&1 &
 runner=$!
 ALL_PIDS+=("$runner")

@@ -122,7 +122,10 @@ async function waitFor(page, what, fn, timeoutMs, ...args) {
     const m = await page.evaluate(() => window.monitor);
     if (errors.length) fail("the page reported errors: " + errors.join("; "));
     const span = (m.lastFrameAt - m.firstFrameAt) / 1000;
-    console.log(JSON.stringify({ mode, frames: m.frames, frames_per_s: span > 0 ? (m.frames - 1) / span : null, ...seen }));
+    const perSecond = span > 0 ? (m.frames - 1) / span : null;
+    // A live page is updated at least 5 times a second (a recorded run's may end after one frame).
+    if (mode === "live" && !(perSecond >= 5)) fail("the page got " + perSecond + " frames a second (at least 5 expected)");
+    console.log(JSON.stringify({ mode, frames: m.frames, frames_per_s: perSecond, ...seen }));
   } finally {
     clearTimeout(timer);
     await browser.close();

@@ -9,6 +9,7 @@
 
 namespace gyrocosim::dds {
 
+#if !defined(__SANITIZE_ADDRESS__)
 namespace {
 const char* g_program = "gyrocosim";
 constexpr int kFatalSignals[] = {SIGSEGV, SIGBUS, SIGFPE, SIGILL, SIGABRT};
@@ -40,6 +41,7 @@ extern "C" void on_fatal_signal(int signal_number) {
   ::raise(signal_number);
 }
 }  // namespace
+#endif
 
 void install_crash_report(const char* program) noexcept {
 #if defined(__SANITIZE_ADDRESS__)
