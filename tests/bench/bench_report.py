@@ -8,12 +8,17 @@
       (the plant's GYROCOSIM_STEP_TIMES file) or "perf script" lines ending in "<sec>.<frac>:"
       (a uprobe on the plant's CVode call, once per step); writes p50/p90/p99/p99.9/max/mean
       in us, the share of steps above 4 x the median and of the time they took, a histogram.
+  bench_report.py window-steps FILE WINDOWS.json SKIP_S
+      deploy/bench/monitor.sh's figures: the step times of FILE (as above, in ns) split by the
+      windows of WINDOWS.json (deploy/bench/monitor-windows.js), the first SKIP_S seconds of
+      each left out; prints them as JSON.
   bench_report.py histogram STEPS.json OUT.png
       That histogram as a PNG (log-spaced bins of 10 per decade from 10 us, log counts;
       green: p50, red: p99; ticks at each decade).
   bench_report.py assemble WORK_DIR OUT.json
       Reads the pieces bench.sh left in WORK_DIR, writes bench.json and prints the table.
 """
+import bisect
 import datetime
 import glob
 import json
@@ -114,6 +119,43 @@ def step_times(path, method, out):
         "histogram": {"edges_us": edges, "counts": counts},
     }
     json.dump(result, open(out, "w"))
+
+
+def window_steps(path, windows_path, skip_s):
+    times = [int(line) for line in open(path) if line.strip()]
+    windows = json.load(open(windows_path))
+    if not windows or times != sorted(times):
+        fail(f"{windows_path}: no window, or {path}: times not in order")
+    if times[-1] < int(windows[-1]["end_ns"]):
+        fail(f"{path}: the run ended before the last window did (give it more steps)")
+    p50 = {"none": [], "page": []}
+    pooled = {"none": [], "page": []}
+    cpu = {"none": [], "page": []}
+    for i, w in enumerate(windows):
+        begin, end = int(w["begin_ns"]), int(w["end_ns"])
+        lo = bisect.bisect_left(times, begin + int(skip_s * 1e9))
+        hi = bisect.bisect_left(times, end)
+        durations = sorted((b - a) / 1e3 for a, b in zip(times[lo:hi], times[lo + 1:hi + 1]))
+        if len(durations) < 1000:
+            fail(f"window {i} ({w['kind']}) holds {len(durations)} steps (at least 1000 expected)")
+        p50[w["kind"]].append(percentile(durations, 0.50))
+        pooled[w["kind"]] += durations
+        cpu[w["kind"]].append(100 * w["browser_ticks"] / os.sysconf("SC_CLK_TCK") / ((end - begin) / 1e9))
+    if len(p50["none"]) != len(p50["page"]) + 1:
+        fail(f"{windows_path}: expected none, page, none, ..., none")
+    ratios = [p / ((a + b) / 2) for p, a, b in zip(p50["page"], p50["none"], p50["none"][1:])]
+    frames = [w["frames_per_s"] for w in windows if w["kind"] == "page" and w["frames_per_s"] is not None]
+    print(json.dumps({
+        "cycles": len(p50["page"]), "window_s": round((int(windows[0]["end_ns"]) - int(windows[0]["begin_ns"])) / 1e9, 2),
+        "skipped_s": skip_s, "steps_timed": {k: len(v) for k, v in pooled.items()},
+        "none_step_p50_us": round(percentile(sorted(pooled["none"]), 0.5), 2),
+        "page_step_p50_us": round(percentile(sorted(pooled["page"]), 0.5), 2),
+        "page_over_none_ratio": round(median(ratios), 4),
+        "ratios": [round(r, 4) for r in ratios],
+        "windows_p50_us": {k: [round(x, 2) for x in v] for k, v in p50.items()},
+        "page_frames_per_s": round(median(frames), 2) if frames else None,
+        "browser_cpu_percent": {k: round(median(v), 1) for k, v in cpu.items()},
+    }))
 
 
 def histogram_png(steps_json, out):
@@ -493,6 +535,8 @@ def main(argv):
         derive_scenario(argv[2], int(argv[3]), argv[4])
     elif len(argv) >= 2 and argv[1] == "step-times" and len(argv) == 5:
         step_times(argv[2], argv[3], argv[4])
+    elif len(argv) >= 2 and argv[1] == "window-steps" and len(argv) == 5:
+        window_steps(argv[2], argv[3], float(argv[4]))
     elif len(argv) >= 2 and argv[1] == "histogram" and len(argv) == 4:
         histogram_png(argv[2], argv[3])
     elif len(argv) >= 2 and argv[1] == "assemble" and len(argv) == 4:

@@ -2,19 +2,18 @@
 // on gyro-monitor's page and checks what a person would look at:
 //   node browser.js live URL SHOT.png [README_SHOT.png]   a run under way until it completes
 //   node browser.js recorded URL SHOT.png                 a finished run directory
-//   node browser.js hold URL                              the page kept open until SIGTERM (bench)
 // live: the four members listed, the step counter increasing between two reads, the plots
 // drawn (their lines' colours on the canvases), the certificate badge, "completed" at the end.
 // PAGE_OPEN_FILE: written once the page has loaded.
 // Prints one JSON line: the frames the page got per second, and what it saw.
 "use strict";
 const path = require("path");
-const puppeteer = require(path.join(__dirname, "../../deploy/monitor/node_modules/puppeteer-core"));
+const { launchChromium } = require(path.join(__dirname, "../../deploy/monitor/headless-chromium.js"));
 
 const [mode, url, shot, readmeShot] = process.argv.slice(2);
 const fail = (why) => { console.error("FAIL: " + why); process.exit(1); };
-if (!["live", "recorded", "hold"].includes(mode) || !url || (mode !== "hold" && !shot)) {
-  fail("usage: browser.js live|recorded URL SHOT.png [README_SHOT.png] | hold URL");
+if (!["live", "recorded"].includes(mode) || !url || !shot) {
+  fail("usage: browser.js live|recorded URL SHOT.png [README_SHOT.png]");
 }
 
 // Pixels of one series' stroke colour on a canvas: a drawn line, not just axes.
@@ -39,11 +38,7 @@ async function waitFor(page, what, fn, timeoutMs, ...args) {
 }
 
 (async () => {
-  let browser = await puppeteer.launch({
-    executablePath: "/usr/bin/chromium", headless: true,
-    handleSIGTERM: mode !== "hold",  // hold: SIGTERM ends the measurement, then the browser
-    args: ["--no-sandbox", "--disable-gpu", "--no-first-run", "--disable-extensions", "--disable-background-networking"],
-  });
+  const browser = await launchChromium();
   const timer = setTimeout(() => fail("the browser test took over 180 s"), 180000);
   try {
     const page = await browser.newPage();
@@ -59,23 +54,6 @@ async function waitFor(page, what, fn, timeoutMs, ...args) {
     // The test starts the run once the page is open (a browser starts slowly on a busy machine).
     if (process.env.PAGE_OPEN_FILE) require("fs").writeFileSync(process.env.PAGE_OPEN_FILE, "open\n");
     const seen = {};
-    if (mode === "hold") {  // deploy/bench/monitor.sh: the page open while a run goes on
-      clearTimeout(timer);
-      // No DevTools client stays attached while the run is measured, as in a person's
-      // browser: puppeteer's protocol events for every message of the stream would be
-      // measured too. It connects again at SIGTERM to read the page's counters.
-      const endpoint = browser.wsEndpoint();
-      const closeBrowser = browser.process();
-      await browser.disconnect();
-      await new Promise((resolve) => process.on("SIGTERM", resolve));
-      browser = await puppeteer.connect({ browserWSEndpoint: endpoint });
-      const [open] = (await browser.pages()).filter((p) => p.url().startsWith(origin));
-      if (!open) { closeBrowser.kill("SIGKILL"); fail("the page is gone from the browser"); }
-      const m = await open.evaluate(() => window.monitor);
-      const span = (m.lastFrameAt - m.firstFrameAt) / 1000;
-      console.log(JSON.stringify({ mode, frames: m.frames, frames_per_s: span > 0 ? (m.frames - 1) / span : null }));
-      return;
-    }
     if (mode === "live") {
       await waitFor(page, "the page never listed the four members",
         () => ["trajectory", "plant", "correction", "logger"].every((r) =>

@@ -1,0 +1,130 @@
+// deploy/bench/monitor.sh's driver: during one run, alternates windows without any observer
+// and windows with gyro-monitor started and its page open in Debian's headless chromium:
+//   node monitor-windows.js CONFIG.json
+// CONFIG: {launch: [deploy/launch/monitor.sh and its arguments], started_file, cycles,
+// window_s, shm_file, out}. Once started_file is not empty (the run is under way) it keeps
+// off, on, off, ..., on, off: cycles on-windows, each between two off-windows, every window
+// window_s long. The browser runs throughout, on about:blank outside the on-windows, and no
+// DevTools client is attached to it while a window lasts, as in a person's browser. Writes
+// to `out` each window's kind and its begin and end on CLOCK_MONOTONIC (the clock of the
+// plant's step times), in ns, the CPU the browser used in it, and for an on-window the frames
+// the page got; the monitor's /dev/shm files are appended to shm_file for the clean-up.
+"use strict";
+const fs = require("fs");
+const path = require("path");
+const { spawn } = require("child_process");
+const { puppeteer, launchChromium } = require(path.join(__dirname, "../monitor/headless-chromium.js"));
+
+const fail = (why) => { console.error("monitor-windows.js: " + why); process.exit(1); };
+const config = JSON.parse(fs.readFileSync(process.argv[2], "utf8"));
+const sleep = (ms) => new Promise((r) => setTimeout(r, ms));
+const now = () => process.hrtime.bigint();  // CLOCK_MONOTONIC, as std::chrono::steady_clock
+
+// The CPU time (clock ticks) of a process and all its descendants, from /proc.
+function treeTicks(root) {
+  const parent = new Map(), ticks = new Map();
+  for (const d of fs.readdirSync("/proc")) {
+    if (!/^\d+$/.test(d)) continue;
+    let stat;
+    try { stat = fs.readFileSync("/proc/" + d + "/stat", "utf8"); } catch (e) { continue; }
+    const f = stat.slice(stat.lastIndexOf(")") + 2).split(" ");
+    parent.set(Number(d), Number(f[1]));
+    ticks.set(Number(d), Number(f[11]) + Number(f[12]));
+  }
+  let sum = 0;
+  for (const [pid, t] of ticks) {
+    for (let p = pid; p > 1; p = parent.get(p)) if (p === root) { sum += t; break; }
+  }
+  return sum;
+}
+
+// The /dev/shm files a process maps or holds open.
+function shmFiles(pid) {
+  const files = new Set();
+  try {
+    for (const line of fs.readFileSync("/proc/" + pid + "/maps", "utf8").split("\n")) {
+      const f = line.split(/\s+/)[5];
+      if (f && f.startsWith("/dev/shm/")) files.add(f);
+    }
+    for (const fd of fs.readdirSync("/proc/" + pid + "/fd")) {
+      try { const f = fs.readlinkSync("/proc/" + pid + "/fd/" + fd); if (f.startsWith("/dev/shm/")) files.add(f); } catch (e) { /* closed */ }
+    }
+  } catch (e) { /* gone */ }
+  return [...files];
+}
+
+// Starts gyro-monitor; resolves with the process and its page's address.
+function startMonitor() {
+  return new Promise((resolve, reject) => {
+    const child = spawn(config.launch[0], config.launch.slice(1), { stdio: ["ignore", "pipe", "pipe"] });
+    let out = "", err = "";
+    const timer = setTimeout(() => reject(new Error("gyro-monitor printed no address within 20 s: " + out + err)), 20000);
+    child.stderr.on("data", (d) => { err += d; });
+    child.stdout.on("data", (d) => {
+      out += d;
+      const m = /gyro-monitor: (http:\/\/\S+)/.exec(out);
+      if (m) { clearTimeout(timer); resolve({ child, url: m[1] }); }
+    });
+    child.on("exit", (code) => { clearTimeout(timer); reject(new Error("gyro-monitor exited (" + code + "): " + out + err)); });
+  });
+}
+
+function stopMonitor(child) {
+  return new Promise((resolve) => {
+    child.removeAllListeners("exit");
+    if (child.exitCode !== null || child.signalCode !== null) return resolve();
+    child.on("exit", () => resolve());
+    child.kill("SIGTERM");
+  });
+}
+
+(async () => {
+  const browser = await launchChromium();
+  const endpoint = browser.wsEndpoint(), browserPid = browser.process().pid;
+  const [blank] = await browser.pages();
+  await blank.goto("about:blank");
+  await browser.disconnect();
+  const windows = [];
+  try {
+    const deadline = Date.now() + 300000;
+    while (!(fs.existsSync(config.started_file) && fs.statSync(config.started_file).size > 0)) {
+      if (Date.now() > deadline) fail("the run did not start within 300 s (" + config.started_file + ")");
+      await sleep(100);
+    }
+    const off = async () => {
+      const w = { kind: "none", begin_ns: now(), ticks0: treeTicks(browserPid) };
+      await sleep(config.window_s * 1000);
+      windows.push(Object.assign(w, { end_ns: now(), browser_ticks: treeTicks(browserPid) - w.ticks0 }));
+    };
+    await off();
+    for (let c = 0; c < config.cycles; c++) {
+      const { child, url } = await startMonitor();
+      fs.appendFileSync(config.shm_file, shmFiles(child.pid).map((f) => f + "\n").join(""));
+      let b = await puppeteer.connect({ browserWSEndpoint: endpoint });
+      let [page] = await b.pages();
+      await page.goto(url, { waitUntil: "load", timeout: 30000 });
+      await b.disconnect();
+      const w = { kind: "page", begin_ns: now(), ticks0: treeTicks(browserPid) };
+      await sleep(config.window_s * 1000);
+      w.end_ns = now();
+      w.browser_ticks = treeTicks(browserPid) - w.ticks0;
+      b = await puppeteer.connect({ browserWSEndpoint: endpoint });
+      [page] = await b.pages();
+      const m = await page.evaluate(() => window.monitor);
+      const span = (m.lastFrameAt - m.firstFrameAt) / 1000;
+      w.frames_per_s = span > 0 ? (m.frames - 1) / span : null;
+      await page.goto("about:blank");
+      await b.disconnect();
+      await stopMonitor(child);
+      windows.push(w);
+      await off();
+    }
+  } finally {
+    const b = await puppeteer.connect({ browserWSEndpoint: endpoint });
+    await b.close();
+  }
+  fs.writeFileSync(config.out, JSON.stringify(windows.map((w) => {
+    const { ticks0, ...rest } = w;
+    return Object.assign(rest, { begin_ns: String(w.begin_ns), end_ns: String(w.end_ns) });
+  })) + "\n");
+})().catch((e) => fail(String(e && e.stack || e)));
