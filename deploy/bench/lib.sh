@@ -39,8 +39,8 @@ bench_clear_domain() {
 
 # bench_loop DIR RUN_ID [NAME=VALUE...]: the four services through their launch scripts
 # (with those variables set), the plant's step clock in DIR/step-times.txt, logs in
-# DIR/logs; the pids in $watched (started after bench_clear_domain) are tracked for shared
-# memory too. 0 if every service exited 0, else 1 (the failed one named on stderr).
+# DIR/logs; a domain cleared first unless a process of ours runs already. 0 if every service
+# exited 0, else 1 (the failed one named on stderr).
 bench_loop() {
   local dir="$1" run_id="$2" s c rc=0
   shift 2
@@ -56,7 +56,7 @@ bench_loop() {
     pids+=($!)
   done
   sleep 0.5
-  shm_track "$shm_file" "${pid[@]}" ${watched:-}
+  shm_track "$shm_file" "${pid[@]}"
   for s in "${GYROCOSIM_ROLES[@]}"; do
     c=0
     wait "${pid[$s]}" || c=$?

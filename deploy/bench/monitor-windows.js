@@ -2,13 +2,14 @@
 // and windows with gyro-monitor started and its page open in Debian's headless chromium:
 //   node monitor-windows.js CONFIG.json
 // CONFIG: {launch: [deploy/launch/monitor.sh and its arguments], started_file, cycles,
-// window_s, shm_file, out}. Once started_file is not empty (the run is under way) it keeps
-// off, on, off, ..., on, off: cycles on-windows, each between two off-windows, every window
-// window_s long. The browser runs throughout, on about:blank outside the on-windows, and no
-// DevTools client is attached to it while a window lasts, as in a person's browser. Writes
-// to `out` each window's kind and its begin and end on CLOCK_MONOTONIC (the clock of the
-// plant's step times), in ns, the CPU the browser used in it, and for an on-window the frames
-// the page got; the monitor's /dev/shm files are appended to shm_file for the clean-up.
+// window_s, shm_file, out}. Once the browser has run 5 s and started_file is not empty (the
+// run is under way), it keeps none, page, none, ..., page, none: `cycles` page windows, each
+// between two none windows, every window window_s long. The browser runs throughout, on
+// about:blank outside the page windows, and no DevTools client is attached to it while a
+// window lasts, as in a person's browser. Writes to `out` each window's kind, its begin and
+// end on CLOCK_MONOTONIC (the clock of the plant's step times) in ns, the CPU the browser
+// used in it, and for a page window the frames the page got; appends the monitor's /dev/shm
+// files to shm_file for the clean-up. Says each window on stderr as it ends.
 "use strict";
 const fs = require("fs");
 const path = require("path");
@@ -84,19 +85,27 @@ function stopMonitor(child) {
   const [blank] = await browser.pages();
   await blank.goto("about:blank");
   await browser.disconnect();
+  // A browser just started works for a few seconds more (about 1 s of CPU here): not in a window.
+  await sleep(5000);
   const windows = [];
+  const total = 2 * config.cycles + 1;
+  const done = (w) => {
+    windows.push(w);
+    console.error("bench/monitor.sh: window " + windows.length + " of " + total + " (" + w.kind + ") done" +
+      (w.kind === "page" ? ", the page got " + (w.frames_per_s === null ? "no" : w.frames_per_s.toFixed(2)) + " frames/s" : ""));
+  };
   try {
     const deadline = Date.now() + 300000;
     while (!(fs.existsSync(config.started_file) && fs.statSync(config.started_file).size > 0)) {
       if (Date.now() > deadline) fail("the run did not start within 300 s (" + config.started_file + ")");
       await sleep(100);
     }
-    const off = async () => {
+    const noneWindow = async () => {
       const w = { kind: "none", begin_ns: now(), ticks0: treeTicks(browserPid) };
       await sleep(config.window_s * 1000);
-      windows.push(Object.assign(w, { end_ns: now(), browser_ticks: treeTicks(browserPid) - w.ticks0 }));
+      done(Object.assign(w, { end_ns: now(), browser_ticks: treeTicks(browserPid) - w.ticks0 }));
     };
-    await off();
+    await noneWindow();
     for (let c = 0; c < config.cycles; c++) {
       const { child, url } = await startMonitor();
       fs.appendFileSync(config.shm_file, shmFiles(child.pid).map((f) => f + "\n").join(""));
@@ -116,8 +125,8 @@ function stopMonitor(child) {
       await page.goto("about:blank");
       await b.disconnect();
       await stopMonitor(child);
-      windows.push(w);
-      await off();
+      done(w);
+      await noneWindow();
     }
   } finally {
     const b = await puppeteer.connect({ browserWSEndpoint: endpoint });

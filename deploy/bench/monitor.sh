@@ -55,13 +55,14 @@ json.dump({"launch": [launch, "--domain", domain, "--run-id", run_id, "--scenari
            "started_file": started, "cycles": int(cycles), "window_s": int(window), "shm_file": shm, "out": windows},
           open(out, "w"))
 PY
-node "$here/monitor-windows.js" "$work/windows-config.json" > "$work/windows.log" 2>&1 &
+node "$here/monitor-windows.js" "$work/windows-config.json" &   # says each window on stderr
 driver=$!
 pids+=("$driver")
 echo "bench/monitor.sh: $steps steps; $cycles page windows of $window_s s, each between two without it" >&2
 bench_loop "$dir" "$run_id" || { for f in "$dir"/logs/*.log; do log_tail "$f" 3; done >&2; die "the run failed ($dir)"; }
-exited "$driver" || die "the run ended before the windows did: give it more --steps (see $work/windows.log)"
-wait "$driver" || die "the windows' driver failed: $(tail -n 5 "$work/windows.log")"
+for t in $(seq 150); do exited "$driver" && break; sleep 0.1; done   # closing the browser
+exited "$driver" || die "the run ended before the windows did: give it more --steps"
+wait "$driver" || die "the windows' driver failed (see above)"
 pids=()
 python3 "$repo/tests/bench/bench_report.py" window-steps "$dir/step-times.txt" "$work/windows.json" 1 > "$work/monitor.json" ||
   die "could not sum up the windows (see above)"
