@@ -13,7 +13,7 @@
 "use strict";
 const fs = require("fs");
 const path = require("path");
-const { spawn } = require("child_process");
+const { spawn, spawnSync } = require("child_process");
 const { puppeteer, launchChromium } = require(path.join(__dirname, "../monitor/headless-chromium.js"));
 
 const fail = (why) => { console.error("monitor-windows.js: " + why); process.exit(1); };
@@ -39,19 +39,11 @@ function treeTicks(root) {
   return sum;
 }
 
-// The /dev/shm files a process maps or holds open.
-function shmFiles(pid) {
-  const files = new Set();
-  try {
-    for (const line of fs.readFileSync("/proc/" + pid + "/maps", "utf8").split("\n")) {
-      const f = line.split(/\s+/)[5];
-      if (f && f.startsWith("/dev/shm/")) files.add(f);
-    }
-    for (const fd of fs.readdirSync("/proc/" + pid + "/fd")) {
-      try { const f = fs.readlinkSync("/proc/" + pid + "/fd/" + fd); if (f.startsWith("/dev/shm/")) files.add(f); } catch (e) { /* closed */ }
-    }
-  } catch (e) { /* gone */ }
-  return [...files];
+// Records the /dev/shm files a process uses in shm_file, with deploy/launch/shm.sh's shm_track.
+function trackShm(pid) {
+  const r = spawnSync("bash", ["-c", 'source "$0" && shm_track "$1" "$2"', path.join(__dirname, "../launch/shm.sh"),
+    config.shm_file, String(pid)], { stdio: ["ignore", "ignore", "inherit"] });
+  if (r.status !== 0) throw new Error("shm_track of gyro-monitor (pid " + pid + ") failed");
 }
 
 // Starts gyro-monitor; resolves with the process and its page's address.
@@ -88,6 +80,7 @@ function stopMonitor(child) {
   // A browser just started works for a few seconds more (about 1 s of CPU here): not in a window.
   await sleep(5000);
   const windows = [];
+  let monitor = null;  // the gyro-monitor of the page window under way
   const total = 2 * config.cycles + 1;
   const done = (w) => {
     windows.push(w);
@@ -97,7 +90,7 @@ function stopMonitor(child) {
   try {
     const deadline = Date.now() + 300000;
     while (!(fs.existsSync(config.started_file) && fs.statSync(config.started_file).size > 0)) {
-      if (Date.now() > deadline) fail("the run did not start within 300 s (" + config.started_file + ")");
+      if (Date.now() > deadline) throw new Error("the run did not start within 300 s (" + config.started_file + ")");
       await sleep(100);
     }
     const noneWindow = async () => {
@@ -108,7 +101,8 @@ function stopMonitor(child) {
     await noneWindow();
     for (let c = 0; c < config.cycles; c++) {
       const { child, url } = await startMonitor();
-      fs.appendFileSync(config.shm_file, shmFiles(child.pid).map((f) => f + "\n").join(""));
+      monitor = child;
+      trackShm(child.pid);
       let b = await puppeteer.connect({ browserWSEndpoint: endpoint });
       let [page] = await b.pages();
       await page.goto(url, { waitUntil: "load", timeout: 30000 });
@@ -125,10 +119,12 @@ function stopMonitor(child) {
       await page.goto("about:blank");
       await b.disconnect();
       await stopMonitor(child);
+      monitor = null;
       done(w);
       await noneWindow();
     }
   } finally {
+    if (monitor) monitor.kill("SIGTERM");  // a failed window leaves no monitor behind
     const b = await puppeteer.connect({ browserWSEndpoint: endpoint });
     await b.close();
   }

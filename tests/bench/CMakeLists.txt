@@ -29,3 +29,7 @@ add_test(NAME bench.quick
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/quick_test.sh ${CMAKE_BINARY_DIR}/bin 150
                  ${CMAKE_CURRENT_BINARY_DIR}/quick)
 set_tests_properties(bench.quick PROPERTIES LABELS bench TIMEOUT 240)
+
+# deploy/bench/monitor.sh's figures from its windows, on made-up step times (no DDS, no browser).
+add_test(NAME bench.window_steps COMMAND python3 ${CMAKE_CURRENT_SOURCE_DIR}/window_steps_test.py)
+set_tests_properties(bench.window_steps PROPERTIES LABELS bench TIMEOUT 60)

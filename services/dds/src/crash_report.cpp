@@ -5,8 +5,6 @@
 #include <string.h>
 #include <unistd.h>
 
-#include <cstdlib>
-
 namespace gyrocosim::dds {
 
 #if !defined(__SANITIZE_ADDRESS__)
